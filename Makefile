@@ -1,0 +1,52 @@
+# Entry points of the ASV stack on a fresh Debian 12 machine (run as root or with sudo):
+#   make demo   install what is missing, build, run the main job on the default mission -> results/
+#   make test   install what is missing, build, lint, run every test (non-zero exit on any failure)
+#   make bench  build and print the benchmark figures
+# The repository root is the catkin source space; build/ and devel/ are outputs (git-ignored).
+SHELL := /bin/bash
+.SHELLFLAGS := -eu -o pipefail -c
+ROOT := $(CURDIR)
+BUILD := $(ROOT)/build
+DEVEL := $(ROOT)/devel
+RESULTS ?= $(ROOT)/results
+JOBS ?= $(shell nproc)
+# Debian's python3 must come first: the machine's default python3 lacks catkin_pkg.
+export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
+export ASV_SHARED_DIR ?= $(abspath $(ROOT)/../shared)
+CATKIN_ARGS := --source $(ROOT) --build $(BUILD) -DCATKIN_DEVEL_PREFIX=$(DEVEL) \
+  -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 \
+  -DPython3_EXECUTABLE=/usr/bin/python3 -DCATKIN_ENABLE_TESTING=ON
+# setup.bash reads unset variables, so -u is off while it runs.
+WITH_ENV := set +u && source $(DEVEL)/setup.bash &&
+
+.PHONY: all deps build lint test demo bench format clean
+
+all: build
+
+deps:
+	$(ROOT)/tools/install_deps.sh
+
+build: deps
+	mkdir -p $(BUILD) $(DEVEL)
+	touch $(BUILD)/CATKIN_IGNORE $(DEVEL)/CATKIN_IGNORE
+	catkin_make $(CATKIN_ARGS) -j$(JOBS)
+
+lint: deps
+	$(ROOT)/tools/lint.sh
+
+test: build lint
+	cmake --build $(BUILD) --target tests -- -j$(JOBS)
+	cd $(BUILD) && $(WITH_ENV) ctest --output-on-failure --timeout 1500
+
+demo: build
+	$(WITH_ENV) $(ROOT)/tools/run_demo.sh $(RESULTS)
+
+bench: build
+	$(WITH_ENV) $(ROOT)/tools/run_benchmarks.sh
+
+format:
+	find $(ROOT) -path $(BUILD) -prune -o -path $(DEVEL) -prune -o \
+	  \( -name '*.cpp' -o -name '*.h' \) -print | xargs clang-format -i
+
+clean:
+	rm -rf $(BUILD) $(DEVEL) $(ROOT)/CMakeLists.txt

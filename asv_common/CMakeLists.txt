@@ -1,0 +1,31 @@
+cmake_minimum_required(VERSION 3.10)
+project(asv_common)
+
+find_package(catkin REQUIRED)
+find_package(yaml-cpp REQUIRED)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES asv_config
+  CFG_EXTRAS asv_compile_options.cmake asv_nodelet_plugins.cmake
+)
+catkin_add_env_hooks(50.ament_prefix_path SHELLS sh DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/env-hooks)
+
+include(cmake/asv_compile_options.cmake)
+
+add_library(asv_config src/strict_config.cpp)
+target_include_directories(asv_config PUBLIC include)
+target_include_directories(asv_config SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIR})
+target_link_libraries(asv_config ${YAML_CPP_LIBRARIES})
+
+install(TARGETS asv_config
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_strict_config test/test_strict_config.cpp
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/test)
+  target_link_libraries(test_strict_config asv_config ${GTEST_MAIN_LIBRARIES})
+endif()

@@ -1,0 +1,18 @@
+# Compile options shared by every package of the ASV stack (included through CFG_EXTRAS).
+# Warnings are errors so that a warning can never land; C++14 is what Noetic's gcc 9 and
+# Debian 12's gcc 12 both build the same way with PCL 1.10-1.13 and Ceres 1.14-2.1.
+if(NOT CMAKE_CXX_STANDARD)
+  set(CMAKE_CXX_STANDARD 14)
+endif()
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra -Werror)
+# Sanitizer builds (make sanitize) pass ASV_SANITIZE=address,undefined.
+if(ASV_SANITIZE)
+  add_compile_options(-fsanitize=${ASV_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  foreach(_kind EXE SHARED MODULE)
+    set(CMAKE_${_kind}_LINKER_FLAGS "${CMAKE_${_kind}_LINKER_FLAGS} -fsanitize=${ASV_SANITIZE}")
+  endforeach()
+endif()
