@@ -1,0 +1,91 @@
+#include "asv_evaluation/file_io.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+
+namespace asv_evaluation {
+
+void writeFileAtomically(const std::string& path, const std::string& content) {
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error(path + ": cannot open for writing");
+    out << content;
+    out.flush();
+    if (!out) throw std::runtime_error(path + ": write failed");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error(path + ": cannot rename temporary file into place");
+  }
+}
+
+std::string toTum(const Trajectory& trajectory) {
+  std::ostringstream os;
+  os << "# " << trajectory.name() << ": t[s] x[m] y[m] z[m] qx qy qz qw (map frame, ENU)\n";
+  os << std::setprecision(17);
+  for (const TrajectorySample& s : trajectory.samples()) {
+    const Eigen::Quaterniond& q = s.attitude;
+    os << s.t << ' ' << s.position.x() << ' ' << s.position.y() << ' ' << s.position.z() << ' '
+       << q.x() << ' ' << q.y() << ' ' << q.z() << ' ' << q.w() << '\n';
+  }
+  return os.str();
+}
+
+void writeTum(const std::string& path, const Trajectory& trajectory) {
+  writeFileAtomically(path, toTum(trajectory));
+}
+
+Trajectory parseTum(const std::string& text, const std::string& source_name) {
+  Trajectory trajectory(source_name);
+  std::istringstream in(text);
+  std::string line;
+  int line_number = 0;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    TrajectorySample s;
+    double qx, qy, qz, qw;
+    std::string extra;
+    if (!(fields >> s.t >> s.position.x() >> s.position.y() >> s.position.z() >> qx >> qy >> qz >>
+          qw) ||
+        (fields >> extra)) {
+      throw std::runtime_error(source_name + ":" + std::to_string(line_number) +
+                               ": expected 8 numbers 't x y z qx qy qz qw'");
+    }
+    s.attitude = Eigen::Quaterniond(qw, qx, qy, qz);
+    s.has_attitude = true;
+    if (!trajectory.append(s)) {
+      throw std::runtime_error(source_name + ":" + std::to_string(line_number) +
+                               ": non-finite value or stamp not increasing");
+    }
+  }
+  return trajectory;
+}
+
+Trajectory readTum(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open TUM trajectory");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return parseTum(buffer.str(), path);
+}
+
+std::string toMetricsCsv(const std::vector<NamedSeries>& series) {
+  std::ostringstream os;
+  os << "metric,series,t,value\n" << std::setprecision(12);
+  for (const NamedSeries& s : series) {
+    for (std::size_t i = 0; i < s.values->size(); ++i)
+      os << s.metric << ',' << s.series << ',' << s.values->t[i] << ',' << s.values->value[i]
+         << '\n';
+  }
+  return os.str();
+}
+
+}  // namespace asv_evaluation
