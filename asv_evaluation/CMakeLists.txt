@@ -13,7 +13,8 @@ catkin_package(
 include_directories(include ${catkin_INCLUDE_DIRS})
 include_directories(SYSTEM ${EIGEN3_INCLUDE_DIR})
 
-add_library(${PROJECT_NAME} src/file_io.cpp src/metrics.cpp src/statistics.cpp src/trajectory.cpp)
+add_library(${PROJECT_NAME} src/file_io.cpp src/metrics.cpp src/report.cpp src/statistics.cpp
+  src/trajectory.cpp)
 
 install(TARGETS ${PROJECT_NAME}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

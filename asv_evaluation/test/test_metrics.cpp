@@ -6,6 +6,7 @@
 
 #include "asv_evaluation/file_io.h"
 #include "asv_evaluation/metrics.h"
+#include "asv_evaluation/report.h"
 #include "asv_evaluation/statistics.h"
 
 using namespace asv_evaluation;
@@ -163,4 +164,37 @@ TEST(FileIo, AtomicWriteReplacesWholeFile) {
   writeFileAtomically(path, "# second\n1 0 0 0 0 0 0 1\n");
   EXPECT_EQ(readTum(path).samples().size(), 1u);
   EXPECT_THROW(writeFileAtomically("/nonexistent-dir/x.tum", "x"), std::runtime_error);
+}
+
+TEST(Report, FilterBetterThanNoisyBaselineIsSignificantAndImproves) {
+  const Trajectory truth = circle(0.0, 200.0, 0.1);
+  // "GPS": truth plus a deterministic 1.5 m wobble; "good": truth plus 0.1 m.
+  Trajectory gps("gps"), good("good");
+  const Trajectory gps_circle = circle(0.0, 200.0, 0.2), fine_circle = circle(0.0, 200.0, 0.01);
+  for (const TrajectorySample& s : gps_circle.samples()) {
+    TrajectorySample g = s;
+    g.position += 1.5 * Eigen::Vector3d(std::cos(7.3 * s.t), std::sin(5.1 * s.t), 0.0);
+    g.has_attitude = g.has_velocity = false;
+    gps.append(g);
+  }
+  for (const TrajectorySample& s : fine_circle.samples()) {
+    TrajectorySample g = s;
+    g.position += Eigen::Vector3d(0.1, 0.0, 0.0);
+    good.append(g);
+  }
+  const EvaluationReport report = evaluate(truth, gps, {{"good", good}}, EvaluationOptions());
+  EXPECT_NEAR(report.summaries.at("e_pos").at("good").median, 0.1, 1e-6);
+  EXPECT_NEAR(report.summaries.at("e_pos").at("gps").median, 1.5, 0.3);
+  EXPECT_GT(report.improvementOverGps("e_pos", "good"), 0.9);
+  EXPECT_GT(report.improvementOverGps("e_vel", "good"), 0.9);
+  bool tested = false;
+  for (const PairwiseTest& t : report.tests) {
+    if (t.metric == "e_pos") {
+      tested = true;
+      EXPECT_LT(t.result.p_value, 1e-6);
+    }
+  }
+  EXPECT_TRUE(tested);
+  EXPECT_NE(report.toMarkdown().find("| e_pos [m] | good |"), std::string::npos);
+  EXPECT_NE(report.toCsv().find("e_pos,gps,"), std::string::npos);
 }
