@@ -14,5 +14,12 @@
   <buildtool_depend>catkin</buildtool_depend>
   <build_depend>asv_common</build_depend>
   <depend>eigen</depend>
+  <depend>geographiclib</depend>
+  <depend>geometry_msgs</depend>
+  <depend>nav_msgs</depend>
+  <depend>rosbag</depend>
+  <depend>sensor_msgs</depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
   <test_depend>rosunit</test_depend>
 </package>

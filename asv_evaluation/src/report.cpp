@@ -36,10 +36,12 @@ EvaluationReport evaluate(const Trajectory& truth_in, const Trajectory& gps,
           : truth_in.withDifferentiatedVelocity(options.truth_velocity_half_window);
   auto& m = report.metrics;
   if (!gps.empty()) {
-    m["e_pos"]["gps"] = positionError(gps, truth, options.alignment);
+    // The raw GPS is judged at its own fixes (truth interpolated there): interpolating between
+    // fixes would smooth the baseline. The norms are symmetric, so the arguments swap.
+    m["e_pos"]["gps"] = positionError(truth, gps, options.alignment);
     const Trajectory gps_velocity =
         gps.withDifferentiatedVelocity(options.gps_velocity_half_window);
-    m["e_vel"]["gps"] = velocityError(gps_velocity, truth, options.alignment);
+    m["e_vel"]["gps"] = velocityError(truth, gps_velocity, options.alignment);
   }
   for (const auto& named : estimates) {
     const std::string& name = named.first;

@@ -1,0 +1,229 @@
+// evaluate: the paper's evaluation of any bag(s) holding estimator odometry, raw GPS and ground
+// truth.
+//
+//   evaluate --output DIR BAG [BAG ...] [--filters ic,mb3d,mbcf] [--truth odometry|prism]
+//            [--prism-lever-arm X Y Z] [--prism-attitude-from NAME] [--datum LAT LON ALT]
+//            [--discontinuity-period S]
+//
+// Streams are read by topic (/ground_truth/odometry, /ground_truth/prism, /gps/fix,
+// /<filter>/odometry), aligned by interpolation and written as DIR/trajectories/*.tum,
+// DIR/metrics.csv and DIR/evaluation.md. Figures: plot_evaluation.py DIR.
+#include <geometry_msgs/PointStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <sensor_msgs/NavSatFix.h>
+#include <sys/stat.h>
+#include <GeographicLib/LocalCartesian.hpp>
+
+#include <cstdlib>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "asv_evaluation/file_io.h"
+#include "asv_evaluation/report.h"
+
+namespace ae = asv_evaluation;
+
+namespace {
+
+struct Arguments {
+  std::vector<std::string> bags;
+  std::string output;
+  std::vector<std::string> filters{"ic", "mb3d", "mbcf"};
+  std::string truth = "odometry";
+  Eigen::Vector3d prism_lever_arm{0.0, 0.0, 1.16};  // [m] in base_link (paper Section 3.1)
+  std::string prism_attitude_from;                  // filter whose attitude corrects the lever arm
+  double datum_lat = 47.32023, datum_lon = 8.553017, datum_alt = 406.0;  // docs/conventions.md
+  double discontinuity_period = 0.0;
+};
+
+[[noreturn]] void usage(const std::string& error) {
+  std::cerr << "evaluate: " << error << "\n"
+            << "usage: evaluate --output DIR BAG [BAG ...] [--filters ic,mb3d,mbcf]\n"
+               "         [--truth odometry|prism] [--prism-lever-arm X Y Z]\n"
+               "         [--prism-attitude-from FILTER] [--datum LAT LON ALT]\n"
+               "         [--discontinuity-period S]\n";
+  std::exit(2);
+}
+
+double number(const std::string& text, const std::string& option) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end == text.c_str() || *end != '\0' || !std::isfinite(v))
+    usage("option " + option + ": '" + text + "' is not a number");
+  return v;
+}
+
+Arguments parse(int argc, char** argv) {
+  Arguments a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto next = [&](int count) {
+      if (i + count >= argc) usage(arg + " needs " + std::to_string(count) + " value(s)");
+    };
+    if (arg == "--output") {
+      next(1);
+      a.output = argv[++i];
+    } else if (arg == "--filters") {
+      next(1);
+      a.filters.clear();
+      std::stringstream list(argv[++i]);
+      for (std::string f; std::getline(list, f, ',');)
+        if (!f.empty()) a.filters.push_back(f);
+    } else if (arg == "--truth") {
+      next(1);
+      a.truth = argv[++i];
+      if (a.truth != "odometry" && a.truth != "prism") usage("--truth is odometry or prism");
+    } else if (arg == "--prism-lever-arm") {
+      next(3);
+      for (int k = 0; k < 3; ++k) a.prism_lever_arm[k] = number(argv[++i], arg);
+    } else if (arg == "--prism-attitude-from") {
+      next(1);
+      a.prism_attitude_from = argv[++i];
+    } else if (arg == "--datum") {
+      next(3);
+      a.datum_lat = number(argv[++i], arg);
+      a.datum_lon = number(argv[++i], arg);
+      a.datum_alt = number(argv[++i], arg);
+    } else if (arg == "--discontinuity-period") {
+      next(1);
+      a.discontinuity_period = number(argv[++i], arg);
+    } else if (arg.rfind("--", 0) == 0) {
+      usage("unknown option " + arg);
+    } else {
+      a.bags.push_back(arg);
+    }
+  }
+  if (a.output.empty()) usage("--output is required");
+  if (a.bags.empty()) usage("no bag given");
+  return a;
+}
+
+ae::TrajectorySample fromOdometry(const nav_msgs::Odometry& odom) {
+  ae::TrajectorySample s;
+  s.t = odom.header.stamp.toSec();
+  const auto& p = odom.pose.pose.position;
+  const auto& q = odom.pose.pose.orientation;
+  s.position = Eigen::Vector3d(p.x, p.y, p.z);
+  s.attitude = Eigen::Quaterniond(q.w, q.x, q.y, q.z);
+  s.has_attitude = true;
+  // nav_msgs/Odometry carries the twist in child_frame_id (base_link): rotate it into map.
+  const auto& v = odom.twist.twist.linear;
+  s.velocity = s.attitude.normalized() * Eigen::Vector3d(v.x, v.y, v.z);
+  s.has_velocity = true;
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Arguments args = parse(argc, argv);
+  const GeographicLib::LocalCartesian datum(args.datum_lat, args.datum_lon, args.datum_alt);
+
+  ae::Trajectory truth_odometry("ground_truth"), prism("prism"), gps("gps");
+  std::map<std::string, ae::Trajectory> estimates;
+  for (const std::string& f : args.filters) estimates.emplace(f, ae::Trajectory(f));
+  std::size_t gps_without_fix = 0;
+
+  for (const std::string& path : args.bags) {
+    rosbag::Bag bag;
+    try {
+      bag.open(path, rosbag::bagmode::Read);
+    } catch (const rosbag::BagException& e) {
+      std::cerr << "evaluate: cannot read bag " << path << ": " << e.what() << "\n";
+      return 1;
+    }
+    std::vector<std::string> topics{"/ground_truth/odometry", "/ground_truth/prism", "/gps/fix"};
+    for (const std::string& f : args.filters) topics.push_back("/" + f + "/odometry");
+    rosbag::View view(bag, rosbag::TopicQuery(topics));
+    for (const rosbag::MessageInstance& m : view) {
+      const std::string& topic = m.getTopic();
+      if (topic == "/ground_truth/odometry") {
+        if (auto o = m.instantiate<nav_msgs::Odometry>()) truth_odometry.append(fromOdometry(*o));
+      } else if (topic == "/ground_truth/prism") {
+        if (auto p = m.instantiate<geometry_msgs::PointStamped>()) {
+          ae::TrajectorySample s;
+          s.t = p->header.stamp.toSec();
+          s.position = Eigen::Vector3d(p->point.x, p->point.y, p->point.z);
+          prism.append(s);
+        }
+      } else if (topic == "/gps/fix") {
+        if (auto fix = m.instantiate<sensor_msgs::NavSatFix>()) {
+          if (fix->status.status < sensor_msgs::NavSatStatus::STATUS_FIX) {
+            ++gps_without_fix;
+            continue;
+          }
+          ae::TrajectorySample s;
+          s.t = fix->header.stamp.toSec();
+          datum.Forward(fix->latitude, fix->longitude, fix->altitude, s.position.x(),
+                        s.position.y(), s.position.z());
+          gps.append(s);
+        }
+      } else {
+        const std::string name = topic.substr(1, topic.find('/', 1) - 1);
+        if (auto o = m.instantiate<nav_msgs::Odometry>())
+          estimates.at(name).append(fromOdometry(*o));
+      }
+    }
+  }
+
+  ae::Trajectory truth("ground_truth");
+  if (args.truth == "odometry") {
+    truth = truth_odometry;
+  } else {
+    const ae::Trajectory* attitude = nullptr;
+    if (!args.prism_attitude_from.empty()) {
+      const auto it = estimates.find(args.prism_attitude_from);
+      if (it == estimates.end()) usage("--prism-attitude-from names no evaluated filter");
+      attitude = &it->second;
+    }
+    truth = ae::prismToCenterOfGravity(prism, args.prism_lever_arm, attitude, attitude != nullptr,
+                                       ae::AlignmentOptions());
+  }
+  if (truth.empty()) {
+    std::cerr << "evaluate: no ground truth: the bag(s) have no "
+              << (args.truth == "odometry" ? "/ground_truth/odometry" : "/ground_truth/prism")
+              << " messages\n";
+    return 1;
+  }
+  std::map<std::string, ae::Trajectory> present;
+  for (const auto& e : estimates) {
+    if (e.second.empty()) {
+      std::cerr << "evaluate: note: no messages on /" << e.first << "/odometry; " << e.first
+                << " is not evaluated\n";
+    } else {
+      present.insert(e);
+    }
+  }
+
+  ae::EvaluationOptions options;
+  options.discontinuity_period = args.discontinuity_period;
+  const ae::EvaluationReport report = ae::evaluate(truth, gps, present, options);
+
+  ::mkdir(args.output.c_str(), 0755);
+  const std::string traj_dir = args.output + "/trajectories";
+  ::mkdir(traj_dir.c_str(), 0755);
+  try {
+    ae::writeTum(traj_dir + "/ground_truth.tum", truth);
+    if (!gps.empty()) ae::writeTum(traj_dir + "/gps.tum", gps);
+    for (const auto& e : present) ae::writeTum(traj_dir + "/" + e.first + ".tum", e.second);
+    ae::writeFileAtomically(args.output + "/metrics.csv", report.toCsv());
+    std::ostringstream md;
+    md << "# Evaluation\n\nBags: ";
+    for (const std::string& b : args.bags) md << "`" << b << "` ";
+    md << "\n\nGround truth: " << args.truth << " (" << truth.samples().size()
+       << " samples); GPS fixes: " << gps.samples().size() << " (" << gps_without_fix
+       << " without fix left out).\n\n"
+       << report.toMarkdown();
+    ae::writeFileAtomically(args.output + "/evaluation.md", md.str());
+  } catch (const std::exception& e) {
+    std::cerr << "evaluate: " << e.what() << "\n";
+    return 1;
+  }
+  std::cout << report.toMarkdown();
+  return 0;
+}
