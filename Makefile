@@ -19,7 +19,7 @@ CATKIN_ARGS := --source $(ROOT) --build $(BUILD) -DCATKIN_DEVEL_PREFIX=$(DEVEL) 
 # setup.bash reads unset variables, so -u is off while it runs.
 WITH_ENV := set +u && source $(DEVEL)/setup.bash &&
 
-.PHONY: all deps build lint test demo bench format clean
+.PHONY: all deps build lint test demo bench sanitize format clean
 
 all: build
 
@@ -44,9 +44,21 @@ demo: build
 bench: build
 	$(WITH_ENV) $(ROOT)/tools/run_benchmarks.sh
 
+# Unit tests (gtests) under AddressSanitizer + UndefinedBehaviorSanitizer, in their own build space.
+SAN_BUILD := $(ROOT)/build_sanitize
+SAN_DEVEL := $(ROOT)/devel_sanitize
+sanitize: deps
+	mkdir -p $(SAN_BUILD) $(SAN_DEVEL)
+	touch $(SAN_BUILD)/CATKIN_IGNORE $(SAN_DEVEL)/CATKIN_IGNORE
+	catkin_make --source $(ROOT) --build $(SAN_BUILD) -DCATKIN_DEVEL_PREFIX=$(SAN_DEVEL) \
+	  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPYTHON_EXECUTABLE=/usr/bin/python3 \
+	  -DPython3_EXECUTABLE=/usr/bin/python3 -DASV_SANITIZE=address,undefined -j$(JOBS) tests
+	cd $(SAN_BUILD) && set +u && source $(SAN_DEVEL)/setup.bash && \
+	  ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	  ctest --output-on-failure -R _gtest_
+
 format:
-	find $(ROOT) -path $(BUILD) -prune -o -path $(DEVEL) -prune -o \
-	  \( -name '*.cpp' -o -name '*.h' \) -print | xargs clang-format -i
+	git ls-files --cached --others --exclude-standard '*.cpp' '*.h' | xargs -r clang-format -i
 
 clean:
-	rm -rf $(BUILD) $(DEVEL) $(ROOT)/CMakeLists.txt
+	rm -rf $(BUILD) $(DEVEL) $(SAN_BUILD) $(SAN_DEVEL) $(ROOT)/CMakeLists.txt
