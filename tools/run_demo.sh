@@ -17,12 +17,14 @@ tmp_summary="$(mktemp "$results/.summary.XXXXXX")"
   echo "|---|---|---|---|"
 } > "$tmp_summary"
 seed=1
+declare -A epoch=([october]=2013-10-10T10:00:00Z [april]=2014-04-16T10:00:00Z)
 for session in october april; do
   out="$results/$session"
   mkdir -p "$out/figures"
   echo "demo: simulating the $session session (seed $seed)"
   line=$(rosrun asv_simulation simulate_mission --scenario "$scenario_dir/windy_waves.yaml" \
-    --session "$session" --seed "$seed" --output "$out/mission.bag" | tail -n 1)
+    --session "$session" --start-epoch "${epoch[$session]}" --seed "$seed" \
+    --output "$out/mission.bag" | tail -n 1)
   echo "$line"
   rosrun asv_simulation plot_mission.py "$out/mission.bag" "$out/figures/top_view.png"
   echo "| $session | \`$session/mission.bag\` | \`$session/figures/top_view.png\` | $line |" >> "$tmp_summary"
