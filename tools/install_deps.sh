@@ -11,7 +11,7 @@ packages=(
   libnodeletlib-dev libnodelet-dev libnodeletlib-tools libtf2-ros-dev libtf2-eigen-dev
   libtf2-geometry-msgs-dev libtf2-sensor-msgs-dev tf2-tools libsensor-msgs-dev
   libgeometry-msgs-dev libnav-msgs-dev libmessage-filters-dev liblaser-geometry-dev
-  libdiagnostic-updater-dev ros-robot-state-publisher rosbash python3-nose
+  libdiagnostic-updater-dev ros-robot-state-publisher rosbash python3-nose libstd-srvs-dev
   # algorithms
   libeigen3-dev libpcl-dev libpcl-conversions-dev libpcl-ros-dev libceres-dev
   libgeographiclib-dev libproj-dev proj-bin libopencv-dev libyaml-cpp-dev

@@ -1,0 +1,71 @@
+# ICP chain for the libpointmatcher car park scans (car_cloud401 onto car_cloud400 from the
+# identity, 14.5 deg / 0.20 m apart); only the keys that differ from map_maintenance.yaml have other
+# values. Used by test_icp_real and bench_asv_map_maintenance.
+# errorMinimizer, transformationCheckers) mapped onto this package's own implementation.
+
+reading_filters:                # libpointmatcher readingDataPointsFilters
+  min_range_m: 0.5              # [m] drop points closer to their sensor origin (hull, spray); default 0.5
+  max_range_m: 80.0             # [m] drop points farther from their sensor origin; default 80
+  voxel_size_m: 0.1             # [m] car park scans: finer input
+  max_points: 30000             # [-] RandomSampling cap after the voxel filter (max density); default 30000
+  random_seed: 1                # [-] seed of the subsampler, registrations are reproducible; default 1
+
+map_filters:                    # libpointmatcher referenceDataPointsFilters (surface normals)
+  normal_knn: 30                # [-] the scans are dense along scan lines: wider PCA support
+  normal_max_radius_m: 1.0      # [m] farther neighbours are not used; default 1.0
+  kdtree_leaf_size: 12          # [-] points per k-d tree leaf; default 12
+
+icp:
+  matcher:                      # KDTreeMatcher, knn 1
+    max_correspondence_distance_m: 5.0   # [m] from identity, 14.5 deg apart
+    coarse_sampling_ratio: 0.25   # [-] coarse stage on every 4th point until the steps are 10x the
+                                #     convergence thresholds, then all points (1 = off); default 0.25
+  outlier_filter:               # TrimmedDistOutlierFilter
+    trim_keep_ratio: 0.9        # [-]
+  error_minimizer: point_to_plane  # PointToPlaneErrorMinimizer (the only one implemented)
+  checkers:                     # Counter, Differential and Bound transformation checkers
+    max_iterations: 100         # [-]
+    min_translation_increment_m: 0.0001  # [m]
+    min_rotation_increment_rad: 0.00001  # [rad]
+    max_translation_correction_m: 2.0    # [m]
+    max_rotation_correction_rad: 0.5     # [rad]
+  acceptance:                   # this package's rejection of bad registrations
+    overlap_distance_m: 0.3     # [m] a reading point overlaps the map within this; default 0.3
+    min_overlap_ratio: 0.3      # [-] minimum overlapping fraction of the reading; default 0.3
+    min_hessian_eigenvalue: 0.002  # [-] min eigenvalue of the normalised point-to-plane Hessian
+                                   #     (rotations scaled by the RMS lever arm); default 0.002
+    min_correspondences: 50     # [-] fewer kept pairs is a rejection; default 50
+
+dynamic:                        # Pomerleau et al. ICRA 2014 (ethzasl DynamicMapper)
+  prior_dynamic: 0.5            # [-] P(dynamic) of a new map point; default 0.5
+  max_angle_rad: 0.02           # [rad] angular search radius about the sensor origin; default 0.02
+  eps_a: 0.05                   # [-] angular tolerance, distance tolerance d_max = eps_a * range; default 0.05
+  eps_d: 0.02                   # [m] a reading within this confirms a map point; default 0.02
+  alpha: 0.99                   # [-] P(static stays static); default 0.99
+  beta: 0.99                    # [-] P(dynamic stays dynamic); default 0.99
+  max_dynamic: 0.95             # [-] P(dynamic) latched once it reaches this; default 0.95
+  sensor_range_m: 80.0          # [m] map points farther from the sensor are not updated; default 80
+  origin_chunk_m: 0.2           # [m] sweep points with origins within this share one angular grid; default 0.2
+
+map:
+  new_point_distance_m: 0.1     # [m] reading points farther than this from the map are added; default 0.1
+  max_points: 5000000           # [-] map size bound, further points are refused (counted); default 5000000
+  rebuild_fraction: 0.1         # [-] rebuild the k-d tree when added points exceed this fraction; default 0.1
+  static_probability_threshold: 0.5   # [-] static map: P(dynamic) below this; default 0.5
+  dynamic_probability_threshold: 0.5  # [-] dynamic points: P(dynamic) at or above this; default 0.5
+  change_voxel_m: 0.5           # [m] voxel of the session change report; default 0.5
+  change_min_points: 10         # [-] smaller appeared/vanished clusters are not reported; default 10
+
+frame:                          # stored with a saved map; a map of another frame/datum is refused
+  frame_id: map                 # default map
+  datum_latitude_deg: 47.32023  # [deg] WGS84; default 47.32023 (docs/conventions.md)
+  datum_longitude_deg: 8.553017 # [deg] WGS84; default 8.553017
+  datum_altitude_m: 406.0       # [m] ellipsoidal height; default 406.0
+
+ros:                            # the node / nodelet only
+  base_frame: base_link         # prior = TF map -> base_frame at the sweep stamp; default base_link
+  tf_timeout_s: 0.1             # [s] wait for that transform; default 0.1
+  map_file: ""                  # default path of save_map / load_map with an empty request; default ""
+  load_map_on_start: false      # load map_file at start-up (an invalid file stops start-up); default false
+  initial_mode: mapping         # mapping | localization; default mapping
+  publish_map_every_n_sweeps: 1 # [-] point_map / static_map / dynamic_points every n sweeps (when subscribed); default 1

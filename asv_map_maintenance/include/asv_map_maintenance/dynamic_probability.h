@@ -1,0 +1,69 @@
+// Per-point probability of being dynamic (Pomerleau et al., "Long-term 3D map maintenance in
+// dynamic environments", ICRA 2014; the rule of ethzasl_icp_mapping's DynamicMapper).
+//
+// For every map point within sensor range, the reading point nearest in angle as seen from the
+// sensor is found; the viewing-angle weight w_v (map normal vs line of sight), the angular weight
+// w_d1 (1 on the ray, eps at max_angle), the "seen through" weight w_d2 (the reading lies beyond
+// the map point by more than eps_d, ramping up over d_max = eps_a * range) and the "confirmed"
+// weight w_p2 drive a Bayesian update of P(dynamic) / P(static) with the transition probabilities
+// alpha (static stays static) and beta (dynamic stays dynamic), latched at max_dynamic, then
+// normalised. Map points behind the reading (occluded) are not updated.
+//
+// Unlike the reference, which sees the whole sweep from one sensor pose, each reading point uses
+// its own sensor origin: the boat moves during a 2 s sweep. Points whose origins lie within
+// origin_chunk_m share one angular search grid (about their mean origin, widened by the parallax
+// of the origin spread); within a chunk the nearest ray is chosen by its direction about the mean
+// origin, then its angle, ranges and weights are computed from the reading's own origin, and the
+// best of all chunks is kept. Map points farther than every reading of a chunk (plus eps_d and
+// d_max) are skipped: they can only be occluded.
+#pragma once
+
+#include "asv_map_maintenance/params.h"
+#include "asv_map_maintenance/point_map.h"
+#include "asv_map_maintenance/sweep.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace asv_map_maintenance {
+
+struct DynamicUpdateStats {
+  std::size_t chunks = 0;     // origin groups of the sweep
+  std::size_t matched = 0;    // map points with a reading within max_angle
+  std::size_t updated = 0;    // of which updated (not occluded)
+  std::size_t occluded = 0;   // matched but behind the reading: left untouched
+  std::size_t confirmed = 0;  // reading within eps_d of the map point
+  std::size_t latched = 0;    // at max_dynamic, held there
+};
+
+class DynamicProbabilityUpdater {
+ public:
+  explicit DynamicProbabilityUpdater(const DynamicParams& params);
+
+  /// Updates P(dynamic), observation counts and last-seen times of `map` with a sweep already
+  /// registered into the map frame. The sweep must be sanitised (finite, sizes consistent).
+  DynamicUpdateStats update(const Sweep& sweep, PointMap* map);
+
+  const DynamicParams& params() const { return p_; }
+  /// Bytes of the per-map-point scratch kept between sweeps.
+  std::size_t scratchBytes() const;
+
+ private:
+  DynamicParams p_;
+  std::vector<float> best_cos_;             // per map point: cos of the best angle so far
+  std::vector<std::int32_t> best_reading_;  // per map point: reading index of it
+  std::vector<std::int32_t> candidates_;    // map points within reach of the sweep
+  std::vector<Eigen::Vector3f> ray_dirs_;   // per reading point: unit ray from its own origin
+};
+
+/// One application of the rule to a single pair, exposed for tests. `read_rel` and `map_rel` are
+/// the reading and map points relative to the reading's sensor origin [m], `angle_rad` their
+/// angular distance, `normal` the map normal (NaN: viewing-angle weight 1). Returns the new
+/// P(dynamic), or `p_dynamic` unchanged when the map point lies behind the reading.
+float updatedDynamicProbability(const DynamicParams& p, float p_dynamic,
+                                const Eigen::Vector3f& read_rel, const Eigen::Vector3f& map_rel,
+                                float angle_rad, const Eigen::Vector3f& normal, bool* updated,
+                                bool* confirmed);
+
+}  // namespace asv_map_maintenance

@@ -1,0 +1,67 @@
+// Point-to-plane ICP of a sweep against the point map (after Pomerleau et al. 2013, the
+// libpointmatcher chain: reading filters, k-d tree matcher, trimmed-distance outlier filter,
+// point-to-plane minimiser, counter / differential / bound checkers).
+//
+// A registration that does not converge, overlaps the map too little, is geometrically
+// degenerate (smallest eigenvalue of the normalised point-to-plane Hessian below a threshold, e.g.
+// a single wall) or corrects the prior by more than the bounds is rejected with the reason; the
+// caller keeps its prior.
+#pragma once
+
+#include "asv_map_maintenance/params.h"
+#include "asv_map_maintenance/point_map.h"
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace asv_map_maintenance {
+
+struct RegistrationResult {
+  EIGEN_MAKE_ALIGNED_OPERATOR_NEW
+  bool accepted = false;
+  std::string reason;  // why it was rejected (empty when accepted)
+  /// Transform that maps the reading (as given) onto the map; the initial guess when rejected.
+  Eigen::Isometry3d transform = Eigen::Isometry3d::Identity();
+  /// What ICP reached before the checks (for diagnostics, also when rejected).
+  Eigen::Isometry3d solution = Eigen::Isometry3d::Identity();
+  /// Covariance [m^2, rad^2] of a small left perturbation of `transform`, ordered
+  /// (x, y, z, rot_x, rot_y, rot_z) in the map frame, rotations about the covariance reference
+  /// point; sigma^2 * H^-1 with sigma^2 from the kept residuals.
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Identity();
+  int iterations = 0;
+  bool converged = false;
+  std::size_t reading_points = 0;         // after the density filters
+  std::size_t correspondences = 0;        // kept pairs of the last iteration
+  double overlap_ratio = 0.0;             // [-] reading points within overlap_distance_m of the map
+  double residual_rms_m = 0.0;            // [m] point-to-plane RMS of the kept pairs
+  double min_eigenvalue = 0.0;            // [-] smallest eigenvalue of the normalised Hessian
+  double correction_translation_m = 0.0;  // [m] displacement of the reading centroid vs prior
+  double correction_rotation_rad = 0.0;   // [rad] rotation vs prior
+};
+
+class IcpRegistration {
+ public:
+  IcpRegistration(const ReadingFilterParams& filters, const IcpParams& icp);
+
+  /// Voxel filter then random subsampling (density cap) of the registration input.
+  std::vector<Eigen::Vector3f> filterReading(const std::vector<Eigen::Vector3f>& points) const;
+
+  /// Registers `reading` (already density-filtered, or pass filter=true) onto `map` starting at
+  /// `initial_guess`. The map's search structure is used as is (never rebuilt here).
+  RegistrationResult registerPoints(const std::vector<Eigen::Vector3f>& reading,
+                                    const PointMap& map, const Eigen::Isometry3d& initial_guess,
+                                    const Eigen::Vector3d& covariance_reference_m,
+                                    bool filter = true) const;
+
+  const IcpParams& params() const { return icp_; }
+
+ private:
+  ReadingFilterParams filters_;
+  IcpParams icp_;
+};
+
+}  // namespace asv_map_maintenance

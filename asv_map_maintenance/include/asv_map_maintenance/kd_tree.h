@@ -1,0 +1,68 @@
+// A small static 3D k-d tree over float points (nanoflann-like, no templates in the header).
+//
+// The map keeps one of these between registrations and rebuilds it only when enough points were
+// added, so that a sweep's nearest-neighbour queries never pay for a build. Points are copied in
+// leaf order so that a leaf scan touches contiguous memory.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace asv_map_maintenance {
+
+class KdTree {
+ public:
+  /// Builds the tree over `points` (indices into this vector are returned by queries).
+  /// Non-finite points must not be passed: the map never stores them.
+  void build(const std::vector<Eigen::Vector3f>& points, int leaf_size = 12);
+  void clear();
+
+  /// Index of the nearest point within sqrt(max_distance_sq) [m], or -1 when there is none;
+  /// `distance_sq` [m^2] receives its squared distance.
+  int nearest(const Eigen::Vector3f& query, float max_distance_sq, float* distance_sq) const;
+  /// As nearest(), but in leaf order and seeded with a previous answer `hint_leaf` (or -1): ICP
+  /// queries move little between iterations, so the hint's distance prunes most of the tree.
+  /// The answer is still the exact nearest neighbour. Convert with originalIndex().
+  int nearestLeaf(const Eigen::Vector3f& query, float max_distance_sq, int hint_leaf,
+                  float* distance_sq) const;
+  int originalIndex(int leaf) const { return original_index_[leaf]; }
+  /// The k nearest points sorted by distance (fewer when the tree holds fewer, or when they are
+  /// farther than sqrt(max_distance_sq) [m]).
+  void knn(const Eigen::Vector3f& query, int k, float max_distance_sq, std::vector<int>* indices,
+           std::vector<float>* distances_sq) const;
+  /// Every point within `radius` [m] of `query` (unordered).
+  void radius(const Eigen::Vector3f& query, float radius, std::vector<int>* indices) const;
+
+  std::size_t size() const { return original_index_.size(); }
+  bool empty() const { return original_index_.empty(); }
+  /// Bytes held by the structure (points copy, index and nodes).
+  std::size_t memoryBytes() const;
+
+ private:
+  struct Node {
+    float split;         // [m] split coordinate (internal nodes)
+    std::int32_t begin;  // first point of the subtree in leaf order
+    std::int32_t end;    // one past the last point
+    std::int32_t right;  // index of the right child; -1 for a leaf (left child is this + 1)
+    std::int32_t dim;    // split axis 0..2
+  };
+
+  std::int32_t buildRecursive(std::vector<std::int32_t>* order, std::int32_t begin,
+                              std::int32_t end, const std::vector<Eigen::Vector3f>& points);
+  void nearestRecursive(std::int32_t node, const Eigen::Vector3f& q, float* best_d2,
+                        std::int32_t* best) const;
+  void knnRecursive(std::int32_t node, const Eigen::Vector3f& q, int k, float* worst_d2,
+                    std::vector<std::pair<float, std::int32_t>>* heap) const;
+  void radiusRecursive(std::int32_t node, const Eigen::Vector3f& q, float r2,
+                       std::vector<int>* out) const;
+
+  int leaf_size_ = 12;
+  std::vector<Node> nodes_;
+  std::vector<Eigen::Vector3f> leaf_points_;  // points in leaf order
+  std::vector<std::int32_t> original_index_;  // leaf order -> caller's index
+};
+
+}  // namespace asv_map_maintenance

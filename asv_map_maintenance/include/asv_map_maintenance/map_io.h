@@ -1,0 +1,41 @@
+// Map persistence as binary PCD (readable by PCL: metadata lives in '#' comment lines).
+//
+// Fields: x y z normal_x normal_y normal_z p_dynamic observations first_seen last_seen. The
+// comment lines carry the format version, frame, datum and sessions seen, and an FNV-1a 64-bit
+// checksum over every other byte of the file. Writes are atomic (temp file in the same folder,
+// fsync, rename, fsync of the folder). A truncated, bit-flipped or mismatched file (other frame
+// or datum) is refused with a MapIoError naming the problem; the caller's map is never touched.
+#pragma once
+
+#include "asv_map_maintenance/point_map.h"
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace asv_map_maintenance {
+
+class MapIoError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Writes the map (or only the points listed in `subset`) atomically. Throws MapIoError.
+void saveMap(const PointMap& map, const std::string& path,
+             const std::vector<std::size_t>* subset = nullptr);
+
+/// Reads a map written by saveMap into a new PointMap (search structure built). When `expected`
+/// is given, its frame and datum must match the file's. Throws MapIoError.
+std::unique_ptr<PointMap> loadMap(const std::string& path, const MapParams& map_params,
+                                  const MapFilterParams& filter_params,
+                                  const MapMetadata* expected = nullptr);
+
+/// Writes `text` to `path` atomically (temp + fsync + rename). Throws MapIoError.
+void writeFileAtomically(const std::string& path, const std::string& text);
+
+/// FNV-1a 64-bit hash.
+std::uint64_t fnv1a64(const char* data, std::size_t size,
+                      std::uint64_t seed = 14695981039346656037ull);
+
+}  // namespace asv_map_maintenance

@@ -1,0 +1,87 @@
+// One sweep at a time: sanitise -> register against the map (prior from the assembled sweep,
+// i.e. from TF) -> in mapping mode, update P(dynamic) and add new points -> corrected pose.
+// The ROS wrapper, the benchmark and offline tools all drive this class.
+#pragma once
+
+#include "asv_map_maintenance/dynamic_probability.h"
+#include "asv_map_maintenance/icp_registration.h"
+#include "asv_map_maintenance/params.h"
+#include "asv_map_maintenance/point_map.h"
+#include "asv_map_maintenance/sweep.h"
+
+#include <Eigen/Geometry>
+
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace asv_map_maintenance {
+
+enum class Mode { kMapping, kLocalization };
+const char* modeName(Mode mode);
+/// "mapping" or "localization"; false for anything else.
+bool parseMode(const std::string& name, Mode* mode);
+
+struct SweepOutcome {
+  EIGEN_MAKE_ALIGNED_OPERATOR_NEW
+  bool processed = false;        // false: the sweep was refused (see error)
+  std::string error;             // why it was refused
+  bool map_initialised = false;  // the first sweep of an empty map became the map
+  SweepRejections rejected_points;
+  RegistrationResult registration;
+  DynamicUpdateStats dynamic;
+  AddPointsResult added;
+  bool index_rebuilt = false;
+  /// Pose of base_link in map: registration correction applied to the prior (prior if rejected).
+  Eigen::Isometry3d corrected_pose = Eigen::Isometry3d::Identity();
+};
+
+struct MaintainerCounters {
+  std::size_t sweeps = 0;
+  std::size_t refused_sweeps = 0;  // bad stamps, empty or malformed sweeps
+  std::size_t registrations_accepted = 0;
+  std::size_t registrations_rejected = 0;
+};
+
+class MapMaintainer {
+ public:
+  EIGEN_MAKE_ALIGNED_OPERATOR_NEW  // holds an Isometry3d (C++14 has no aligned new)
+      explicit MapMaintainer(const MapMaintenanceParams& params);
+
+  /// `prior_pose` is base_link in map at sweep.stamp_s (the pose the sweep was assembled with).
+  SweepOutcome processSweep(Sweep sweep, const Eigen::Isometry3d& prior_pose);
+
+  Mode mode() const { return mode_; }
+  void setMode(Mode mode) { mode_ = mode; }
+  /// Empties the map and forgets the correction and the last stamp.
+  void reset();
+  /// Overrides the correction applied to the next priors (an operator's relocalisation):
+  /// `pose` is base_link in map at the time of `prior_pose`.
+  void correctPose(const Eigen::Isometry3d& pose, const Eigen::Isometry3d& prior_pose);
+  const Eigen::Isometry3d& correction() const { return correction_; }
+
+  /// Atomic save; the map file and the in-memory map stay consistent (throws MapIoError).
+  void saveMap(const std::string& path) const;
+  /// Replaces the map only if the file is valid and of this frame/datum (throws MapIoError and
+  /// leaves the current map untouched otherwise). The loaded map counts one more session.
+  void loadMap(const std::string& path);
+
+  const PointMap& map() const { return *map_; }
+  PointMap& mapMutable() { return *map_; }
+  const MapMaintenanceParams& params() const { return params_; }
+  const MaintainerCounters& counters() const { return counters_; }
+
+ private:
+  MapMaintenanceParams params_;
+  std::unique_ptr<PointMap> map_;
+  IcpRegistration icp_;
+  DynamicProbabilityUpdater dynamic_;
+  Mode mode_ = Mode::kMapping;
+  Eigen::Isometry3d correction_ = Eigen::Isometry3d::Identity();
+  double last_stamp_s_ = -1e300;
+  bool session_counted_ = false;
+  MaintainerCounters counters_;
+};
+
+}  // namespace asv_map_maintenance

@@ -1,0 +1,110 @@
+// Every parameter of the map maintenance core, with its unit. The YAML layout (config/*.yaml)
+// follows libpointmatcher's ICP chain: reading filters -> matcher -> outlier filter -> error
+// minimizer -> transformation checkers, then this package's acceptance checks, dynamic-probability
+// rule (Pomerleau et al. ICRA 2014) and map bookkeeping.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace asv_common {
+class StrictConfig;
+}
+
+namespace asv_map_maintenance {
+
+/// Filters applied to a sweep before registration (libpointmatcher "readingDataPointsFilters").
+struct ReadingFilterParams {
+  double min_range_m = 0.5;   // [m] points closer to their sensor origin are dropped (hull, spray)
+  double max_range_m = 80.0;  // [m] points farther from their sensor origin are dropped
+  double voxel_size_m = 0.2;  // [m] voxel-grid centroid filter; 0 disables
+  int max_points = 30000;     // [-] random subsampling cap after the voxel filter (max density)
+  std::uint32_t random_seed = 1;  // [-] seed of the subsampler (registrations are reproducible)
+};
+
+/// Map-side descriptors (libpointmatcher "referenceDataPointsFilters": surface normals).
+struct MapFilterParams {
+  int normal_knn = 20;               // [-] neighbours of a map point used for its PCA normal
+  double normal_max_radius_m = 1.0;  // [m] neighbours farther than this are not used
+  int kdtree_leaf_size = 12;         // [-] points per k-d tree leaf
+};
+
+/// Matching, outlier rejection, minimisation and checkers of the ICP chain.
+struct IcpParams {
+  double max_correspondence_distance_m = 1.0;  // [m] matcher: pairs farther apart are ignored
+  double trim_keep_ratio = 0.85;               // [-] TrimmedDist outlier filter: fraction kept
+  double coarse_sampling_ratio = 0.25;         // [-] coarse stage on this fraction of the reading
+                                               //     (1 = off), then the full reading
+  int max_iterations = 40;                     // [-] Counter checker
+  double min_translation_increment_m = 0.001;  // [m] Differential checker: converged below this
+  double min_rotation_increment_rad = 0.0001;  // [rad] Differential checker: converged below this
+  double max_translation_correction_m = 1.0;   // [m] Bound checker: |correction| w.r.t. the prior
+  double max_rotation_correction_rad = 0.35;   // [rad] Bound checker
+  double overlap_distance_m = 0.3;             // [m] a reading point overlaps the map within this
+  double min_overlap_ratio = 0.3;              // [-] accepted only with at least this overlap
+  double min_hessian_eigenvalue = 0.002;       // [-] smallest eigenvalue of the normalised
+                                               //     point-to-plane Hessian (degeneracy check)
+  int min_correspondences = 50;                // [-] fewer kept pairs is a rejection
+};
+
+/// Dynamic-probability rule of Pomerleau et al. ICRA 2014 (ethzasl_icp_mapping DynamicMapper).
+struct DynamicParams {
+  double prior_dynamic = 0.5;    // [-] P(dynamic) given to a new map point
+  double max_angle_rad = 0.02;   // [rad] angular search radius about the sensor origin
+  double eps_a = 0.05;           // [-] angular tolerance: distance tolerance d_max = eps_a*range
+  double eps_d = 0.02;           // [m] distance below which a reading confirms a map point
+  double alpha = 0.99;           // [-] transition probability static -> static
+  double beta = 0.99;            // [-] transition probability dynamic -> dynamic
+  double max_dynamic = 0.95;     // [-] P(dynamic) latched at this value once reached
+  double sensor_range_m = 80.0;  // [m] map points farther from the sensor are not updated
+  double origin_chunk_m = 0.2;   // [m] sweep points whose sensor origins lie within this of
+                                 //     each other share one angular search grid
+};
+
+/// Map bookkeeping.
+struct MapParams {
+  double new_point_distance_m = 0.1;          // [m] reading points farther from the map are added
+  std::int64_t max_points = 5000000;          // [-] points beyond this are refused (counted)
+  double rebuild_fraction = 0.1;              // [-] rebuild the search structure when the points
+                                              //     added since the last build exceed this fraction
+  double static_probability_threshold = 0.5;  // [-] static map: P(dynamic) below this
+  double dynamic_probability_threshold = 0.5;  // [-] dynamic points: P(dynamic) at or above this
+  double change_voxel_m = 0.5;                 // [m] voxel of the session change report
+  int change_min_points = 10;                  // [-] smaller appeared/vanished clusters are ignored
+};
+
+/// Frame and geodetic datum stored with a saved map (a map from another datum is refused).
+struct MapFrameParams {
+  std::string frame_id = "map";
+  double datum_latitude_deg = 47.32023;   // [deg] WGS84
+  double datum_longitude_deg = 8.553017;  // [deg] WGS84
+  double datum_altitude_m = 406.0;        // [m] ellipsoidal height
+};
+
+/// Keys of the node (section "ros" of the YAML; plain types, so the core can check them too).
+struct NodeParams {
+  std::string base_frame = "base_link";
+  double tf_timeout_s = 0.1;             // [s] wait for map -> base_link at the sweep stamp
+  std::string map_file;                  // default file of save_map / load_map (empty: none)
+  bool load_map_on_start = false;        // load map_file at start-up (refuse to start if invalid)
+  std::string initial_mode = "mapping";  // mapping | localization
+  int publish_map_every_n_sweeps = 1;    // [-] map topics are published every n processed sweeps
+};
+
+/// Reads the "ros" section (under `prefix`); errors are collected in `config`.
+NodeParams readNodeParams(asv_common::StrictConfig* config, const std::string& prefix = "");
+
+struct MapMaintenanceParams {
+  ReadingFilterParams reading_filters;
+  MapFilterParams map_filters;
+  IcpParams icp;
+  DynamicParams dynamic;
+  MapParams map;
+  MapFrameParams frame;
+};
+
+/// Reads every key of the core (under `prefix`, e.g. "" or "core.") and checks ranges and
+/// cross-key consistency; errors are collected in `config` (call config.finish() afterwards).
+MapMaintenanceParams readParams(asv_common::StrictConfig* config, const std::string& prefix = "");
+
+}  // namespace asv_map_maintenance

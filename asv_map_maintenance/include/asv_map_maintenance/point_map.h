@@ -1,0 +1,105 @@
+// The global point map: positions with normals, P(dynamic), observation counts and first/last
+// seen times, plus the k-d tree that registration and new-point tests search.
+//
+// The tree is kept between sweeps and rebuilt only when the points added since the last build
+// exceed a fraction of the map (rebuild_fraction). Until then, added points are "pending": they
+// have no normal yet and are not matched by ICP, but a voxel hash of them stops duplicates.
+#pragma once
+
+#include "asv_map_maintenance/kd_tree.h"
+#include "asv_map_maintenance/params.h"
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <unordered_set>
+#include <vector>
+
+namespace asv_map_maintenance {
+
+/// Metadata saved with a map.
+struct MapMetadata {
+  std::string frame_id = "map";
+  double datum_latitude_deg = 0.0;   // [deg] WGS84
+  double datum_longitude_deg = 0.0;  // [deg] WGS84
+  double datum_altitude_m = 0.0;     // [m] ellipsoidal
+  std::uint32_t sessions_seen = 0;   // [-] mapping sessions that contributed
+};
+
+struct AddPointsResult {
+  std::size_t added = 0;
+  std::size_t near_existing = 0;  // within new_point_distance of the map: not added
+  std::size_t map_full = 0;       // refused because map.max_points was reached
+};
+
+class PointMap {
+ public:
+  PointMap(const MapParams& map_params, const MapFilterParams& filter_params);
+
+  std::size_t size() const { return positions_.size(); }
+  bool empty() const { return positions_.empty(); }
+  void clear();
+
+  /// Adds reading points (in `map`) farther than new_point_distance_m from every map point with
+  /// the prior P(dynamic); at most one new point per voxel of that size. Non-finite points throw.
+  AddPointsResult addPoints(const std::vector<Eigen::Vector3f>& points, double stamp_s,
+                            double prior_dynamic);
+
+  /// Appends one fully described point (loading, tests). Does not touch the search structure.
+  void appendRaw(const Eigen::Vector3f& position, const Eigen::Vector3f& normal, float p_dynamic,
+                 std::uint32_t observations, double first_seen_s, double last_seen_s);
+
+  /// Rebuilds the k-d tree over all points and computes the normals that are missing.
+  void rebuildIndex();
+  /// Rebuilds when the pending points exceed rebuild_fraction of the indexed ones.
+  bool rebuildIndexIfStale();
+  bool indexStale() const;
+  /// Recomputes every normal (after loading a map saved without valid normals).
+  void recomputeAllNormals();
+
+  const KdTree& index() const { return tree_; }
+  std::size_t indexedCount() const { return indexed_count_; }
+
+  const std::vector<Eigen::Vector3f>& positions() const { return positions_; }
+  const std::vector<Eigen::Vector3f>& normals() const { return normals_; }
+  const std::vector<float>& pDynamic() const { return p_dynamic_; }
+  std::vector<float>& pDynamicMutable() { return p_dynamic_; }
+  const std::vector<std::uint32_t>& observations() const { return observations_; }
+  std::vector<std::uint32_t>& observationsMutable() { return observations_; }
+  const std::vector<double>& firstSeen() const { return first_seen_s_; }
+  const std::vector<double>& lastSeen() const { return last_seen_s_; }
+  std::vector<double>& lastSeenMutable() { return last_seen_s_; }
+
+  MapMetadata& metadata() { return metadata_; }
+  const MapMetadata& metadata() const { return metadata_; }
+  const MapParams& params() const { return params_; }
+
+  /// Indices of the points with P(dynamic) < static threshold / >= dynamic threshold.
+  std::vector<std::size_t> staticIndices() const;
+  std::vector<std::size_t> dynamicIndices() const;
+  /// Indices of the points within radius_m of center (uses the tree for indexed points).
+  std::vector<std::size_t> indicesWithin(const Eigen::Vector3f& center, double radius_m) const;
+
+  /// Bytes held per the current allocation (all fields and the search structure).
+  std::size_t memoryBytes() const;
+
+ private:
+  void computeNormal(std::size_t i, std::vector<int>* scratch_idx, std::vector<float>* scratch_d2);
+
+  MapParams params_;
+  MapFilterParams filter_params_;
+  MapMetadata metadata_;
+  std::vector<Eigen::Vector3f> positions_;   // [m] in metadata_.frame_id
+  std::vector<Eigen::Vector3f> normals_;     // unit; NaN until computed
+  std::vector<float> p_dynamic_;             // [-]
+  std::vector<std::uint32_t> observations_;  // [-] sweeps that confirmed the point
+  std::vector<double> first_seen_s_;         // [s]
+  std::vector<double> last_seen_s_;          // [s] last confirmation
+  KdTree tree_;
+  std::size_t indexed_count_ = 0;  // points [0, indexed_count_) are in tree_
+  std::unordered_set<std::uint64_t> pending_voxels_;
+};
+
+}  // namespace asv_map_maintenance

@@ -1,0 +1,322 @@
+#include "asv_map_maintenance/dynamic_probability.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace asv_map_maintenance {
+
+namespace {
+
+constexpr float kEps = 1e-4f;  // keeps every weight above zero (as in the reference)
+constexpr float kPi = static_cast<float>(M_PI);
+
+// Spherical grid of one origin chunk: cells of about max_angle in elevation and in azimuth, stored
+// densely over the rows the chunk covers (O(1) cell look-up).
+struct Chunk {
+  Eigen::Vector3f origin = Eigen::Vector3f::Zero();  // [m] mean origin
+  float origin_spread_m = 0.f;                       // [m] max distance of an origin to the mean
+  float sin_el_min = 1.f;                            // elevation band of the chunk (sine)
+  float sin_el_max = -1.f;
+  float max_range_m = 0.f;                 // [m] farthest reading from the mean origin
+  int row_lo = 0, row_hi = -1;             // rows covered
+  std::vector<std::int32_t> row_offset;    // first cell of each covered row
+  std::vector<std::int32_t> cell_start;    // first item of each cell (size cells + 1)
+  std::vector<std::int32_t> items;         // reading indices grouped by cell
+  std::vector<Eigen::Vector3f> item_dirs;  // their unit directions from `origin`
+};
+
+}  // namespace
+
+float updatedDynamicProbability(const DynamicParams& p, float p_dynamic,
+                                const Eigen::Vector3f& read_rel, const Eigen::Vector3f& map_rel,
+                                float angle_rad, const Eigen::Vector3f& normal, bool* updated,
+                                bool* confirmed) {
+  const float read_range = read_rel.norm();
+  const float map_range = map_rel.norm();
+  const float delta = (read_rel - map_rel).norm();
+  const float eps_d = static_cast<float>(p.eps_d);
+  const float d_max = static_cast<float>(p.eps_a) * read_range;
+  *confirmed = delta < eps_d;
+  // Map points behind the reading were not observed (occluded): no update.
+  if (read_range + eps_d + d_max < map_range) {
+    *updated = false;
+    return p_dynamic;
+  }
+  *updated = true;
+  const float w_v =
+      normal.allFinite() ? kEps + (1.f - kEps) * std::fabs(normal.dot(map_rel / map_range)) : 1.f;
+  const float max_angle = static_cast<float>(p.max_angle_rad);
+  const float w_d1 = kEps + (1.f - kEps) * std::max(0.f, 1.f - angle_rad / max_angle);
+  const float offset = delta - eps_d;
+  float w_d2 = 1.f;  // the reading lies beyond the map point: seen through
+  if (delta < eps_d || map_range > read_range) {
+    w_d2 = kEps;
+  } else if (offset < d_max) {
+    w_d2 = kEps + (1.f - kEps) * offset / d_max;
+  }
+  float w_p2 = kEps;  // the reading lies on the map point: confirmed
+  if (delta < eps_d) {
+    w_p2 = 1.f;
+  } else if (offset < d_max) {
+    w_p2 = kEps + (1.f - kEps) * (1.f - offset / d_max);
+  }
+  const float max_dynamic = static_cast<float>(p.max_dynamic);
+  if (p_dynamic >= max_dynamic) return max_dynamic;  // latched
+  // The evidence weight grows as the reading gets closer in angle (w_d1 -> 1) and as the surface
+  // faces the sensor (w_v -> 1); ethzasl's first release used (1 - w_d1) here, its later
+  // DynamicMapper (and the ICRA 2014 text) w_d1.
+  const float c2 = w_v * w_d1;
+  const float c1 = 1.f - c2;
+  const float alpha = static_cast<float>(p.alpha);
+  const float beta = static_cast<float>(p.beta);
+  const float last_dyn = p_dynamic;
+  const float last_static = 1.f - p_dynamic;
+  const float dyn = c1 * last_dyn + c2 * w_d2 * ((1.f - alpha) * last_static + beta * last_dyn);
+  const float stat = c1 * last_static + c2 * w_p2 * (alpha * last_static + (1.f - beta) * last_dyn);
+  const float sum = dyn + stat;
+  if (!(sum > 0.f)) return p_dynamic;
+  return dyn / sum;
+}
+
+DynamicProbabilityUpdater::DynamicProbabilityUpdater(const DynamicParams& params) : p_(params) {}
+
+std::size_t DynamicProbabilityUpdater::scratchBytes() const {
+  return best_cos_.capacity() * sizeof(float) + best_reading_.capacity() * sizeof(std::int32_t) +
+         candidates_.capacity() * sizeof(std::int32_t) +
+         ray_dirs_.capacity() * sizeof(Eigen::Vector3f);
+}
+
+DynamicUpdateStats DynamicProbabilityUpdater::update(const Sweep& sweep, PointMap* map) {
+  DynamicUpdateStats stats;
+  const std::size_t n_read = sweep.points.size();
+  const std::size_t n_map = map->size();
+  if (n_read == 0 || n_map == 0) return stats;
+
+  const float bin = static_cast<float>(p_.max_angle_rad);
+  const int n_rows = static_cast<int>(std::ceil(kPi / bin));
+  std::vector<int> row_cols(n_rows);
+  std::vector<float> row_cos_min(n_rows);
+  for (int r = 0; r < n_rows; ++r) {
+    const float lo = -kPi / 2 + bin * static_cast<float>(r);
+    const float hi = std::min(kPi / 2, lo + bin);
+    const float cos_min = std::max(0.f, std::min(std::cos(lo), std::cos(hi)));
+    row_cos_min[r] = cos_min;
+    row_cols[r] = std::max(1, static_cast<int>(std::floor(2.f * kPi * cos_min / bin)));
+  }
+  const float inv_bin = 1.f / bin;
+  const float inv_two_pi = 1.f / (2.f * kPi);
+  const auto rowOf = [&](float elevation) {
+    return std::min(n_rows - 1, std::max(0, static_cast<int>((elevation + kPi / 2) * inv_bin)));
+  };
+  const auto colOf = [&](int row, float azimuth) {
+    const int cols = row_cols[row];
+    return std::min(cols - 1, std::max(0, static_cast<int>((azimuth + kPi) * inv_two_pi * cols)));
+  };
+
+  // Chunks of consecutive reading points whose origins stay within origin_chunk_m of the first.
+  std::vector<Chunk> chunks;
+  const float chunk_m = static_cast<float>(p_.origin_chunk_m);
+  for (std::size_t i = 0; i < n_read;) {
+    Chunk c;
+    const std::size_t begin = i;
+    const Eigen::Vector3f first = sweep.origins[i];
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    while (i < n_read && (sweep.origins[i] - first).norm() <= chunk_m) {
+      sum += sweep.origins[i].cast<double>();
+      ++i;
+    }
+    const std::size_t end = i;
+    c.origin = (sum / static_cast<double>(end - begin)).cast<float>();
+    std::vector<std::pair<int, int>> row_col(end - begin, std::make_pair(-1, -1));
+    for (std::size_t j = begin; j < end; ++j) {
+      c.origin_spread_m = std::max(c.origin_spread_m, (sweep.origins[j] - c.origin).norm());
+      const Eigen::Vector3f v = sweep.points[j] - c.origin;
+      const float r = v.norm();
+      if (r <= 0.f) continue;
+      c.max_range_m = std::max(c.max_range_m, r);
+      const float s = std::max(-1.f, std::min(1.f, v.z() / r));
+      c.sin_el_min = std::min(c.sin_el_min, s);
+      c.sin_el_max = std::max(c.sin_el_max, s);
+      const int row = rowOf(std::asin(s));
+      row_col[j - begin] = std::make_pair(row, colOf(row, std::atan2(v.y(), v.x())));
+    }
+    if (c.max_range_m <= 0.f) continue;
+    c.row_lo = n_rows;
+    for (const auto& rc : row_col) {
+      if (rc.first < 0) continue;
+      c.row_lo = std::min(c.row_lo, rc.first);
+      c.row_hi = std::max(c.row_hi, rc.first);
+    }
+    c.row_offset.resize(static_cast<std::size_t>(c.row_hi - c.row_lo + 2));
+    c.row_offset[0] = 0;
+    for (int row = c.row_lo; row <= c.row_hi; ++row) {
+      c.row_offset[row - c.row_lo + 1] = c.row_offset[row - c.row_lo] + row_cols[row];
+    }
+    const std::int32_t n_cells = c.row_offset.back();
+    c.cell_start.assign(static_cast<std::size_t>(n_cells) + 1, 0);
+    for (const auto& rc : row_col) {
+      if (rc.first >= 0) ++c.cell_start[c.row_offset[rc.first - c.row_lo] + rc.second + 1];
+    }
+    for (std::int32_t k = 0; k < n_cells; ++k) c.cell_start[k + 1] += c.cell_start[k];
+    std::vector<std::int32_t> fill(c.cell_start.begin(), c.cell_start.end() - 1);
+    c.items.resize(static_cast<std::size_t>(c.cell_start.back()));
+    c.item_dirs.resize(c.items.size());
+    for (std::size_t j = begin; j < end; ++j) {
+      const auto& rc = row_col[j - begin];
+      if (rc.first < 0) continue;
+      const std::int32_t slot = fill[c.row_offset[rc.first - c.row_lo] + rc.second]++;
+      c.items[slot] = static_cast<std::int32_t>(j);
+      c.item_dirs[slot] = (sweep.points[j] - c.origin).normalized();
+    }
+    chunks.push_back(std::move(c));
+  }
+  stats.chunks = chunks.size();
+
+  best_cos_.assign(n_map, -2.f);
+  best_reading_.assign(n_map, -1);
+  const float cos_max_angle = std::cos(bin);
+  const float range2 = static_cast<float>(p_.sensor_range_m * p_.sensor_range_m);
+  const auto& pos = map->positions();
+  const float eps_d = static_cast<float>(p_.eps_d);
+  const float eps_a = static_cast<float>(p_.eps_a);
+  // Unit ray directions from each reading point's own origin.
+  ray_dirs_.resize(n_read);
+  for (std::size_t j = 0; j < n_read; ++j) {
+    const Eigen::Vector3f u = sweep.points[j] - sweep.origins[j];
+    const float n = u.norm();
+    ray_dirs_[j] = n > 0.f ? Eigen::Vector3f(u / n) : Eigen::Vector3f::Zero();
+  }
+  // Map points that any chunk could update: within the farthest chunk cutoff of the sweep centre.
+  Eigen::Vector3d centre_sum = Eigen::Vector3d::Zero();
+  for (const Chunk& c : chunks) centre_sum += c.origin.cast<double>();
+  const Eigen::Vector3f centre =
+      (centre_sum / std::max<std::size_t>(1, chunks.size())).cast<float>();
+  float reach = 0.f;
+  for (const Chunk& c : chunks) {
+    reach =
+        std::max(reach, (c.origin - centre).norm() +
+                            std::min(static_cast<float>(p_.sensor_range_m),
+                                     c.max_range_m * (1.f + eps_a) + eps_d + c.origin_spread_m));
+  }
+  candidates_.clear();
+  for (std::size_t m = 0; m < n_map; ++m) {
+    if ((pos[m] - centre).squaredNorm() <= reach * reach)
+      candidates_.push_back(static_cast<std::int32_t>(m));
+  }
+  const float two_pi = 2.f * kPi;
+  for (const Chunk& c : chunks) {
+    // A map point farther than every reading (plus the tolerances) can only be occluded.
+    const float cutoff = c.max_range_m * (1.f + eps_a) + eps_d + c.origin_spread_m;
+    const float cutoff2 = std::min(range2, cutoff * cutoff);
+    for (const std::int32_t m : candidates_) {
+      const Eigen::Vector3f v = pos[m] - c.origin;
+      const float r2 = v.squaredNorm();
+      if (r2 > cutoff2 || r2 < 1e-8f) continue;
+      const float r = std::sqrt(r2);
+      const float s = v.z() / r;
+      // Direction error of using the chunk's mean origin instead of the point's own.
+      const float margin = bin + c.origin_spread_m / r;
+      if (s < c.sin_el_min - margin || s > c.sin_el_max + margin) continue;
+      const float el = std::asin(std::max(-1.f, std::min(1.f, s)));
+      const float az = std::atan2(v.y(), v.x());
+      // Exactly the cells that overlap [el - margin, el + margin] x [az - span, az + span].
+      const int row_first = std::max(c.row_lo, rowOf(el - margin));
+      const int row_last = std::min(c.row_hi, rowOf(el + margin));
+      // The nearest ray is picked in the chunk's frame (unit directions about the mean origin,
+      // one dot product per candidate); its angle is then recomputed from its own origin.
+      const Eigen::Vector3f map_dir = v / r;
+      // cos(margin) to fourth order: margin is a few hundredths of a radian.
+      const float margin2 = margin * margin;
+      float best_pre = 1.f - 0.5f * margin2 + margin2 * margin2 / 24.f;
+      std::int32_t best_k = -1;
+      const auto scanCell = [&](std::int32_t cell) {
+        for (std::int32_t k = c.cell_start[cell]; k < c.cell_start[cell + 1]; ++k) {
+          const float cos_pre = c.item_dirs[k].dot(map_dir);
+          if (cos_pre > best_pre) {
+            best_pre = cos_pre;
+            best_k = k;
+          }
+        }
+      };
+      // The point's own cell first: its best ray usually bounds the search so tightly that the
+      // neighbouring cells are skipped by their distance lower bound.
+      const int own_row = rowOf(el);
+      const bool own_in_chunk = own_row >= c.row_lo && own_row <= c.row_hi;
+      const int own_col = own_in_chunk ? colOf(own_row, az) : -1;
+      if (own_in_chunk) scanCell(c.row_offset[own_row - c.row_lo] + own_col);
+      for (int row = row_first; row <= row_last; ++row) {
+        const int cols = row_cols[row];
+        const float az_span = margin / std::max(row_cos_min[row], 1e-3f);
+        const float col_width = two_pi / static_cast<float>(cols);
+        int col_a = static_cast<int>(std::floor((az - az_span + kPi) / col_width));
+        int col_b = static_cast<int>(std::floor((az + az_span + kPi) / col_width));
+        const bool whole_row = col_b - col_a + 1 >= cols;
+        if (whole_row) {
+          col_a = 0;
+          col_b = cols - 1;
+        }
+        const float row_bottom = -kPi / 2 + bin * static_cast<float>(row);
+        const float d_el =
+            row < own_row ? el - (row_bottom + bin) : (row > own_row ? row_bottom - el : 0.f);
+        const std::int32_t row_base = c.row_offset[row - c.row_lo];
+        for (int col_unwrapped = col_a; col_unwrapped <= col_b; ++col_unwrapped) {
+          const int col = col_unwrapped < 0
+                              ? col_unwrapped + cols
+                              : (col_unwrapped >= cols ? col_unwrapped - cols : col_unwrapped);
+          if (row == own_row && col == own_col) continue;
+          // Lower bound of the angle to any ray of this cell; skip when no better than the best.
+          float d_az = 0.f;
+          if (!whole_row) {
+            const float lo = static_cast<float>(col_unwrapped) * col_width - kPi;
+            d_az = az < lo ? lo - az : std::max(0.f, az - (lo + col_width));
+            d_az *= row_cos_min[row];
+          }
+          const float bound2 = std::max(0.f, d_el) * std::max(0.f, d_el) + d_az * d_az;
+          if (bound2 >= 2.f * (1.f - best_pre)) continue;
+          scanCell(row_base + col);
+        }
+      }
+      if (best_k < 0) continue;
+      const std::int32_t j = c.items[best_k];
+      const Eigen::Vector3f w = pos[m] - sweep.origins[j];
+      const float cos_angle = ray_dirs_[j].dot(w) / w.norm();
+      if (cos_angle > best_cos_[m]) {
+        best_cos_[m] = cos_angle;
+        best_reading_[m] = j;
+      }
+    }
+  }
+
+  auto& p_dyn = map->pDynamicMutable();
+  auto& observations = map->observationsMutable();
+  auto& last_seen = map->lastSeenMutable();
+  const auto& normals = map->normals();
+  const bool has_times = !sweep.time_offsets_s.empty();
+  for (std::size_t m = 0; m < n_map; ++m) {
+    const std::int32_t j = best_reading_[m];
+    if (j < 0 || best_cos_[m] < cos_max_angle) continue;
+    ++stats.matched;
+    const Eigen::Vector3f& o = sweep.origins[j];
+    const float angle = std::acos(std::min(1.f, best_cos_[m]));
+    bool updated = false;
+    bool confirmed = false;
+    const float before = p_dyn[m];
+    p_dyn[m] = updatedDynamicProbability(p_, before, sweep.points[j] - o, pos[m] - o, angle,
+                                         normals[m], &updated, &confirmed);
+    if (!updated) {
+      ++stats.occluded;
+      continue;
+    }
+    ++stats.updated;
+    if (before >= static_cast<float>(p_.max_dynamic)) ++stats.latched;
+    if (confirmed) {
+      ++stats.confirmed;
+      ++observations[m];
+      last_seen[m] = sweep.stamp_s + (has_times ? sweep.time_offsets_s[j] : 0.f);
+    }
+  }
+  return stats;
+}
+
+}  // namespace asv_map_maintenance

@@ -1,0 +1,283 @@
+#include "asv_map_maintenance/icp_registration.h"
+
+#include "asv_map_maintenance/point_filters.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <initializer_list>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace asv_map_maintenance {
+
+namespace {
+
+struct Pair {
+  float distance_sq;     // [m^2] Euclidean, used by the trimmed filter
+  std::int32_t reading;  // index into the reading
+  std::int32_t map;      // index into the map
+};
+
+// Concatenates anything streamable (gcc 9's rvalue operator<< returns a plain ostream&).
+template <typename... Args>
+std::string concat(const Args&... args) {
+  std::ostringstream out;
+  (void)std::initializer_list<int>{(out << args, 0)...};
+  return out.str();
+}
+
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+// Normal equations of the point-to-plane error about `center` (rotation first, then translation),
+// summed over the kept pairs; returns the sum of squared residuals [m^2].
+double accumulate(const std::vector<Eigen::Vector3f>& moved, const PointMap& map,
+                  const std::vector<Pair>& pairs, std::size_t count, const Eigen::Vector3d& center,
+                  Eigen::Matrix<double, 6, 6>* H, Eigen::Matrix<double, 6, 1>* g,
+                  double* spread_sq) {
+  H->setZero();
+  g->setZero();
+  double sse = 0.0;
+  double spread = 0.0;
+  const auto& pos = map.positions();
+  const auto& nrm = map.normals();
+  for (std::size_t k = 0; k < count; ++k) {
+    const Pair& pr = pairs[k];
+    const Eigen::Vector3d p = moved[pr.reading].cast<double>();
+    const Eigen::Vector3d q = pos[pr.map].cast<double>();
+    const Eigen::Vector3d n = nrm[pr.map].cast<double>();
+    const double e = (p - q).dot(n);
+    Eigen::Matrix<double, 6, 1> J;
+    const Eigen::Vector3d arm = p - center;
+    J.head<3>() = arm.cross(n);
+    J.tail<3>() = n;
+    H->selfadjointView<Eigen::Upper>().rankUpdate(J);
+    *g += J * e;
+    sse += e * e;
+    spread += arm.squaredNorm();
+  }
+  *H = H->selfadjointView<Eigen::Upper>();
+  if (spread_sq) *spread_sq = count > 0 ? spread / static_cast<double>(count) : 0.0;
+  return sse;
+}
+
+}  // namespace
+
+IcpRegistration::IcpRegistration(const ReadingFilterParams& filters, const IcpParams& icp)
+    : filters_(filters), icp_(icp) {}
+
+std::vector<Eigen::Vector3f> IcpRegistration::filterReading(
+    const std::vector<Eigen::Vector3f>& points) const {
+  return randomSubsample(voxelFilter(points, filters_.voxel_size_m),
+                         static_cast<std::size_t>(filters_.max_points), filters_.random_seed);
+}
+
+RegistrationResult IcpRegistration::registerPoints(const std::vector<Eigen::Vector3f>& reading_in,
+                                                   const PointMap& map,
+                                                   const Eigen::Isometry3d& initial_guess,
+                                                   const Eigen::Vector3d& covariance_reference_m,
+                                                   bool filter) const {
+  RegistrationResult result;
+  result.transform = initial_guess;
+  const std::vector<Eigen::Vector3f> reading = filter ? filterReading(reading_in) : reading_in;
+  result.reading_points = reading.size();
+  for (const auto& p : reading) {
+    if (!p.allFinite()) {
+      result.reason = "reading contains non-finite points";
+      return result;
+    }
+  }
+  if (reading.size() < static_cast<std::size_t>(icp_.min_correspondences)) {
+    result.reason = "reading has " + std::to_string(reading.size()) + " points, fewer than " +
+                    std::to_string(icp_.min_correspondences);
+    return result;
+  }
+  if (map.indexedCount() == 0) {
+    result.reason = "map has no indexed points";
+    return result;
+  }
+  if (!initial_guess.matrix().allFinite()) {
+    result.reason = "initial guess is not finite";
+    return result;
+  }
+
+  const KdTree& tree = map.index();
+  const auto& normals = map.normals();
+  const float max_d2 =
+      static_cast<float>(icp_.max_correspondence_distance_m * icp_.max_correspondence_distance_m);
+  std::vector<Eigen::Vector3f> moved(reading.size());
+  std::vector<Pair> pairs;
+  pairs.reserve(reading.size());
+  std::vector<int> hints(reading.size(), -1);  // leaf index of the previous nearest neighbour
+  Eigen::Isometry3d T = initial_guess;
+  Eigen::Matrix<double, 6, 6> H;
+  Eigen::Matrix<double, 6, 1> g;
+
+  // Finds the pairs at T, trims them and returns how many are kept (sorted prefix of `pairs`).
+  // Coarse stage: every stride-th reading point until the increments fall below ten times the
+  // convergence thresholds, then all points. The final answer is the full-set minimum.
+  std::size_t stride =
+      icp_.coarse_sampling_ratio < 1.0
+          ? static_cast<std::size_t>(std::max(1.0, std::round(1.0 / icp_.coarse_sampling_ratio)))
+          : 1;
+  const auto match = [&](std::size_t* overlapping) {
+    const Eigen::Matrix3f R = T.linear().cast<float>();
+    const Eigen::Vector3f t = T.translation().cast<float>();
+    const float overlap_d2 = static_cast<float>(icp_.overlap_distance_m * icp_.overlap_distance_m);
+    const float search_d2 = std::max(max_d2, overlap_d2);
+    pairs.clear();
+    std::size_t overlap = 0;
+    for (std::size_t i = 0; i < reading.size(); i += stride) {
+      moved[i] = R * reading[i] + t;
+      float d2 = 0.f;
+      const int leaf = tree.nearestLeaf(moved[i], search_d2, hints[i], &d2);
+      hints[i] = leaf;
+      if (leaf < 0) continue;
+      const int j = tree.originalIndex(leaf);
+      if (d2 <= overlap_d2) ++overlap;
+      if (d2 > max_d2 || !normals[j].allFinite()) continue;
+      pairs.push_back(Pair{d2, static_cast<std::int32_t>(i), j});
+    }
+    if (overlapping) *overlapping = overlap;
+    const std::size_t keep = static_cast<std::size_t>(
+        std::ceil(icp_.trim_keep_ratio * static_cast<double>(pairs.size())));
+    if (keep < pairs.size()) {
+      std::nth_element(pairs.begin(), pairs.begin() + keep, pairs.end(),
+                       [](const Pair& a, const Pair& b) { return a.distance_sq < b.distance_sq; });
+    }
+    return std::min(keep, pairs.size());
+  };
+  const auto keptCentroid = [&](std::size_t kept) {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (std::size_t k = 0; k < kept; ++k) c += moved[pairs[k].reading].cast<double>();
+    return Eigen::Vector3d(c / std::max<std::size_t>(1, kept));
+  };
+
+  for (int it = 0; it < icp_.max_iterations; ++it) {
+    const std::size_t kept = match(nullptr);
+    result.iterations = it + 1;
+    if (kept < static_cast<std::size_t>(icp_.min_correspondences)) {
+      result.reason = "too little overlap: " + std::to_string(kept) + " correspondences within " +
+                      std::to_string(icp_.max_correspondence_distance_m) + " m at iteration " +
+                      std::to_string(it + 1);
+      return result;
+    }
+    const Eigen::Vector3d center = keptCentroid(kept);
+    accumulate(moved, map, pairs, kept, center, &H, &g, nullptr);
+    const Eigen::Matrix<double, 6, 1> x = H.ldlt().solve(-g);
+    if (!x.allFinite()) {
+      result.reason = "point-to-plane system is singular (degenerate geometry)";
+      return result;
+    }
+    const Eigen::Vector3d omega = x.head<3>();
+    const Eigen::Vector3d dt = x.tail<3>();
+    const double angle = omega.norm();
+    Eigen::Matrix3d dR = Eigen::Matrix3d::Identity();
+    if (angle > 0.0) dR = Eigen::AngleAxisd(angle, omega / angle).toRotationMatrix();
+    Eigen::Isometry3d delta = Eigen::Isometry3d::Identity();
+    delta.linear() = dR;
+    delta.translation() = center + dt - dR * center;
+    T = delta * T;
+    const double scale = stride > 1 ? 10.0 : 1.0;
+    if (dt.norm() < scale * icp_.min_translation_increment_m &&
+        angle < scale * icp_.min_rotation_increment_rad) {
+      if (stride > 1) {
+        stride = 1;
+        continue;
+      }
+      result.converged = true;
+      break;
+    }
+  }
+  stride = 1;
+  result.transform = T;
+  result.solution = T;
+
+  // Final evaluation at the converged transform: overlap, residuals, Hessian.
+  std::size_t overlapping = 0;
+  const std::size_t kept = match(&overlapping);
+  result.correspondences = kept;
+  result.overlap_ratio = static_cast<double>(overlapping) / static_cast<double>(reading.size());
+  const Eigen::Vector3d center = keptCentroid(kept);
+  double spread_sq = 0.0;
+  const double sse = kept > 0 ? accumulate(moved, map, pairs, kept, center, &H, &g, &spread_sq) : 0;
+  result.residual_rms_m = kept > 0 ? std::sqrt(sse / static_cast<double>(kept)) : 0.0;
+
+  // Degeneracy: rotations scaled by the RMS lever arm so that both blocks are dimensionless.
+  const double lever = std::sqrt(std::max(spread_sq, 1e-12));
+  Eigen::Matrix<double, 6, 1> scale;
+  scale << lever, lever, lever, 1, 1, 1;
+  const Eigen::Matrix<double, 6, 6> H_norm =
+      (scale.asDiagonal().inverse() * H * scale.asDiagonal().inverse()) /
+      static_cast<double>(std::max<std::size_t>(1, kept));
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(H_norm);
+  result.min_eigenvalue = eig.eigenvalues()(0);
+
+  // Correction relative to the prior, measured at the reading centroid.
+  Eigen::Vector3d reading_centroid = Eigen::Vector3d::Zero();
+  for (const auto& p : reading) reading_centroid += p.cast<double>();
+  reading_centroid /= static_cast<double>(reading.size());
+  result.correction_translation_m =
+      (T * reading_centroid - initial_guess * reading_centroid).norm();
+  result.correction_rotation_rad =
+      Eigen::AngleAxisd(T.linear() * initial_guess.linear().transpose()).angle();
+
+  // Covariance: [omega, t] about `center` -> [t, omega] about the reference point.
+  if (kept > 6) {
+    const double sigma2 = sse / static_cast<double>(kept - 6);
+    const Eigen::Matrix<double, 6, 6> cov_center =
+        sigma2 * H.ldlt().solve(Eigen::Matrix<double, 6, 6>::Identity());
+    Eigen::Matrix<double, 6, 6> reorder = Eigen::Matrix<double, 6, 6>::Zero();
+    reorder.block<3, 3>(0, 3).setIdentity();
+    reorder.block<3, 3>(3, 0).setIdentity();
+    Eigen::Matrix<double, 6, 6> shift = Eigen::Matrix<double, 6, 6>::Identity();
+    shift.block<3, 3>(0, 3) = -skew(covariance_reference_m - center);
+    const Eigen::Matrix<double, 6, 6> A = shift * reorder;
+    result.covariance = A * cov_center * A.transpose();
+  }
+
+  // Every failed check is named (a sweep that slid off a small overlap is also unconverged).
+  std::vector<std::string> failed;
+  if (!result.converged) {
+    failed.push_back(concat("did not converge within ", icp_.max_iterations, " iterations"));
+  }
+  if (result.overlap_ratio < icp_.min_overlap_ratio) {
+    failed.push_back(concat("too little overlap: ", result.overlap_ratio, " of the reading within ",
+                            icp_.overlap_distance_m, " m of the map (minimum ",
+                            icp_.min_overlap_ratio, ")"));
+  }
+  if (kept < static_cast<std::size_t>(icp_.min_correspondences)) {
+    failed.push_back(concat("too little overlap: ", kept, " correspondences"));
+  }
+  if (!(result.min_eigenvalue >= icp_.min_hessian_eigenvalue)) {
+    failed.push_back(concat("degenerate geometry: smallest normalised Hessian eigenvalue ",
+                            result.min_eigenvalue, " < ", icp_.min_hessian_eigenvalue,
+                            " (direction ", eig.eigenvectors().col(0).transpose(),
+                            " in [rot*lever, trans])"));
+  }
+  if (result.correction_translation_m > icp_.max_translation_correction_m) {
+    failed.push_back(concat("correction of ", result.correction_translation_m,
+                            " m exceeds the bound of ", icp_.max_translation_correction_m, " m"));
+  }
+  if (result.correction_rotation_rad > icp_.max_rotation_correction_rad) {
+    failed.push_back(concat("correction of ", result.correction_rotation_rad,
+                            " rad exceeds the bound of ", icp_.max_rotation_correction_rad,
+                            " rad"));
+  }
+  if (!result.covariance.allFinite()) failed.push_back(concat("covariance is not finite"));
+  std::ostringstream why;
+  for (std::size_t i = 0; i < failed.size(); ++i) why << (i ? "; " : "") << failed[i];
+  result.reason = why.str();
+  result.accepted = result.reason.empty();
+  if (!result.accepted) result.transform = initial_guess;
+  return result;
+}
+
+}  // namespace asv_map_maintenance

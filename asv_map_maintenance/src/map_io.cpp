@@ -1,0 +1,257 @@
+#include "asv_map_maintenance/map_io.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+namespace asv_map_maintenance {
+
+namespace {
+
+constexpr int kFormatVersion = 1;
+const char* const kFields =
+    "x y z normal_x normal_y normal_z p_dynamic observations first_seen last_seen";
+constexpr std::size_t kRowBytes = 7 * 4 + 4 + 2 * 8;
+const char* const kChecksumKey = "# checksum_fnv1a64 ";
+
+std::string directoryOf(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  if (slash == std::string::npos) return ".";
+  if (slash == 0) return "/";
+  return path.substr(0, slash);
+}
+
+std::string hex64(std::uint64_t v) {
+  char buf[17];
+  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(v));
+  return buf;
+}
+
+template <typename T>
+void put(std::string* out, const T& v) {
+  out->append(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+
+template <typename T>
+T get(const char* p) {
+  T v;
+  std::memcpy(&v, p, sizeof(T));
+  return v;
+}
+
+}  // namespace
+
+std::uint64_t fnv1a64(const char* data, std::size_t size, std::uint64_t seed) {
+  std::uint64_t h = seed;
+  for (std::size_t i = 0; i < size; ++i) {
+    h ^= static_cast<unsigned char>(data[i]);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+void writeFileAtomically(const std::string& path, const std::string& text) {
+  std::string tmpl = path + ".tmp.XXXXXX";
+  std::vector<char> name(tmpl.begin(), tmpl.end());
+  name.push_back('\0');
+  const int fd = mkstemp(name.data());
+  if (fd < 0) {
+    throw MapIoError("cannot create a temporary file next to " + path + ": " +
+                     std::strerror(errno));
+  }
+  const std::string tmp(name.data());
+  std::size_t written = 0;
+  while (written < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const std::string err = std::strerror(errno);
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      throw MapIoError("cannot write " + tmp + ": " + err);
+    }
+    written += static_cast<std::size_t>(n);
+  }
+  if (::fchmod(fd, 0644) != 0 || ::fsync(fd) != 0 || ::close(fd) != 0) {
+    const std::string err = std::strerror(errno);
+    ::unlink(tmp.c_str());
+    throw MapIoError("cannot flush " + tmp + ": " + err);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string err = std::strerror(errno);
+    ::unlink(tmp.c_str());
+    throw MapIoError("cannot rename " + tmp + " to " + path + ": " + err);
+  }
+  // The rename itself must reach the disk, or a power cut could leave the old name.
+  const int dir_fd = ::open(directoryOf(path).c_str(), O_RDONLY | O_DIRECTORY);
+  if (dir_fd >= 0) {
+    ::fsync(dir_fd);
+    ::close(dir_fd);
+  }
+}
+
+void saveMap(const PointMap& map, const std::string& path, const std::vector<std::size_t>* subset) {
+  const std::size_t n = subset ? subset->size() : map.size();
+  const MapMetadata& md = map.metadata();
+  std::ostringstream meta;
+  meta << std::setprecision(17);
+  meta << "# .PCD v0.7 - asv_map_maintenance point map\n"
+       << "# asv_map_format " << kFormatVersion << "\n"
+       << "# frame_id " << md.frame_id << "\n"
+       << "# datum_latitude_deg " << md.datum_latitude_deg << "\n"
+       << "# datum_longitude_deg " << md.datum_longitude_deg << "\n"
+       << "# datum_altitude_m " << md.datum_altitude_m << "\n"
+       << "# sessions_seen " << md.sessions_seen << "\n";
+  std::ostringstream header;
+  header << "VERSION 0.7\nFIELDS " << kFields << "\nSIZE 4 4 4 4 4 4 4 4 8 8\n"
+         << "TYPE F F F F F F F U F F\nCOUNT 1 1 1 1 1 1 1 1 1 1\nWIDTH " << n << "\nHEIGHT 1\n"
+         << "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << n << "\nDATA binary\n";
+  std::string body = header.str();
+  body.reserve(body.size() + n * kRowBytes);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = subset ? (*subset)[k] : k;
+    if (i >= map.size()) throw MapIoError("saveMap: subset index out of range");
+    for (int a = 0; a < 3; ++a) put(&body, map.positions()[i][a]);
+    for (int a = 0; a < 3; ++a) put(&body, map.normals()[i][a]);
+    put(&body, map.pDynamic()[i]);
+    put(&body, map.observations()[i]);
+    put(&body, map.firstSeen()[i]);
+    put(&body, map.lastSeen()[i]);
+  }
+  const std::string meta_text = meta.str();
+  std::uint64_t h = fnv1a64(meta_text.data(), meta_text.size());
+  h = fnv1a64(body.data(), body.size(), h);
+  writeFileAtomically(path, meta_text + kChecksumKey + hex64(h) + "\n" + body);
+}
+
+std::unique_ptr<PointMap> loadMap(const std::string& path, const MapParams& map_params,
+                                  const MapFilterParams& filter_params,
+                                  const MapMetadata* expected) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw MapIoError("cannot open map file " + path);
+  const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string where = "map file " + path + ": ";
+
+  // Header: comment lines, then PCD keys up to "DATA binary".
+  std::size_t pos = 0;
+  std::size_t checksum_begin = std::string::npos, checksum_end = 0;
+  MapMetadata md;
+  int format = -1;
+  std::size_t points = 0;
+  bool have_points = false, have_fields = false, have_data = false;
+  while (pos < data.size()) {
+    const std::size_t eol = data.find('\n', pos);
+    if (eol == std::string::npos) throw MapIoError(where + "truncated header");
+    const std::string line = data.substr(pos, eol - pos);
+    const std::size_t line_begin = pos;
+    pos = eol + 1;
+    std::istringstream ls(line);
+    std::string key;
+    ls >> key;
+    if (key == "#") {
+      std::string name;
+      ls >> name;
+      if (name == "asv_map_format")
+        ls >> format;
+      else if (name == "frame_id")
+        ls >> md.frame_id;
+      else if (name == "datum_latitude_deg")
+        ls >> md.datum_latitude_deg;
+      else if (name == "datum_longitude_deg")
+        ls >> md.datum_longitude_deg;
+      else if (name == "datum_altitude_m")
+        ls >> md.datum_altitude_m;
+      else if (name == "sessions_seen")
+        ls >> md.sessions_seen;
+      else if (name == "checksum_fnv1a64") {
+        checksum_begin = line_begin;
+        checksum_end = pos;
+      }
+      continue;
+    }
+    if (key == "FIELDS") {
+      have_fields = line == std::string("FIELDS ") + kFields;
+      if (!have_fields) throw MapIoError(where + "unexpected fields '" + line + "'");
+    } else if (key == "POINTS") {
+      long long v = -1;
+      ls >> v;
+      if (!ls || v < 0) throw MapIoError(where + "bad POINTS line");
+      points = static_cast<std::size_t>(v);
+      have_points = true;
+    } else if (key == "DATA") {
+      std::string kind;
+      ls >> kind;
+      if (kind != "binary") throw MapIoError(where + "DATA must be binary, got '" + kind + "'");
+      have_data = true;
+      break;
+    }
+  }
+  if (format != kFormatVersion) {
+    throw MapIoError(where + "not an asv_map_maintenance map of format " +
+                     std::to_string(kFormatVersion) + " (found " + std::to_string(format) + ")");
+  }
+  if (checksum_begin == std::string::npos) throw MapIoError(where + "no checksum line");
+  if (!have_fields || !have_points || !have_data) throw MapIoError(where + "incomplete PCD header");
+  const std::size_t expected_bytes = points * kRowBytes;
+  const std::size_t found_bytes = data.size() - pos;
+  if (found_bytes < expected_bytes) {
+    throw MapIoError(where + "truncated: " + std::to_string(points) + " points need " +
+                     std::to_string(expected_bytes) + " bytes of data, found " +
+                     std::to_string(found_bytes));
+  }
+  if (found_bytes > expected_bytes) {
+    throw MapIoError(where + std::to_string(found_bytes - expected_bytes) + " trailing bytes");
+  }
+  const std::string stored =
+      data.substr(checksum_begin + std::strlen(kChecksumKey),
+                  checksum_end - checksum_begin - std::strlen(kChecksumKey) - 1);
+  std::uint64_t h = fnv1a64(data.data(), checksum_begin);
+  h = fnv1a64(data.data() + checksum_end, data.size() - checksum_end, h);
+  if (stored != hex64(h)) {
+    throw MapIoError(where + "checksum mismatch (stored " + stored + ", computed " + hex64(h) +
+                     "): the file is corrupt");
+  }
+  if (expected) {
+    if (md.frame_id != expected->frame_id) {
+      throw MapIoError(where + "frame '" + md.frame_id + "' does not match the expected '" +
+                       expected->frame_id + "'");
+    }
+    if (std::fabs(md.datum_latitude_deg - expected->datum_latitude_deg) > 1e-9 ||
+        std::fabs(md.datum_longitude_deg - expected->datum_longitude_deg) > 1e-9 ||
+        std::fabs(md.datum_altitude_m - expected->datum_altitude_m) > 1e-3) {
+      std::ostringstream msg;
+      msg << std::setprecision(10) << where << "datum " << md.datum_latitude_deg << ", "
+          << md.datum_longitude_deg << ", " << md.datum_altitude_m
+          << " does not match the expected " << expected->datum_latitude_deg << ", "
+          << expected->datum_longitude_deg << ", " << expected->datum_altitude_m;
+      throw MapIoError(msg.str());
+    }
+  }
+  auto map = std::unique_ptr<PointMap>(new PointMap(map_params, filter_params));
+  map->metadata() = md;
+  const char* row = data.data() + pos;
+  for (std::size_t k = 0; k < points; ++k, row += kRowBytes) {
+    const Eigen::Vector3f p(get<float>(row), get<float>(row + 4), get<float>(row + 8));
+    const Eigen::Vector3f n(get<float>(row + 12), get<float>(row + 16), get<float>(row + 20));
+    const float p_dyn = get<float>(row + 24);
+    if (!p.allFinite() || !(p_dyn >= 0.f && p_dyn <= 1.f)) {
+      throw MapIoError(where + "point " + std::to_string(k) +
+                       " has a non-finite position or a "
+                       "probability outside [0, 1]");
+    }
+    map->appendRaw(p, n, p_dyn, get<std::uint32_t>(row + 28), get<double>(row + 32),
+                   get<double>(row + 40));
+  }
+  map->rebuildIndex();
+  return map;
+}
+
+}  // namespace asv_map_maintenance

@@ -1,0 +1,142 @@
+#include "asv_map_maintenance/map_maintainer.h"
+
+#include "asv_map_maintenance/map_io.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace asv_map_maintenance {
+
+const char* modeName(Mode mode) {
+  return mode == Mode::kMapping ? "mapping" : "localization";
+}
+
+bool parseMode(const std::string& name, Mode* mode) {
+  if (name == "mapping") {
+    *mode = Mode::kMapping;
+    return true;
+  }
+  if (name == "localization") {
+    *mode = Mode::kLocalization;
+    return true;
+  }
+  return false;
+}
+
+namespace {
+MapMetadata metadataFromParams(const MapFrameParams& f) {
+  MapMetadata md;
+  md.frame_id = f.frame_id;
+  md.datum_latitude_deg = f.datum_latitude_deg;
+  md.datum_longitude_deg = f.datum_longitude_deg;
+  md.datum_altitude_m = f.datum_altitude_m;
+  return md;
+}
+}  // namespace
+
+MapMaintainer::MapMaintainer(const MapMaintenanceParams& params)
+    : params_(params),
+      map_(new PointMap(params.map, params.map_filters)),
+      icp_(params.reading_filters, params.icp),
+      dynamic_(params.dynamic) {
+  map_->metadata() = metadataFromParams(params.frame);
+}
+
+void MapMaintainer::reset() {
+  map_.reset(new PointMap(params_.map, params_.map_filters));
+  map_->metadata() = metadataFromParams(params_.frame);
+  correction_.setIdentity();
+  last_stamp_s_ = -1e300;
+  session_counted_ = false;
+}
+
+void MapMaintainer::correctPose(const Eigen::Isometry3d& pose,
+                                const Eigen::Isometry3d& prior_pose) {
+  if (!pose.matrix().allFinite() || !prior_pose.matrix().allFinite()) {
+    throw std::invalid_argument("correctPose: non-finite pose");
+  }
+  correction_ = pose * prior_pose.inverse();
+}
+
+void MapMaintainer::saveMap(const std::string& path) const {
+  asv_map_maintenance::saveMap(*map_, path);
+}
+
+void MapMaintainer::loadMap(const std::string& path) {
+  const MapMetadata expected = metadataFromParams(params_.frame);
+  std::unique_ptr<PointMap> loaded =
+      asv_map_maintenance::loadMap(path, params_.map, params_.map_filters, &expected);
+  map_ = std::move(loaded);
+  session_counted_ = false;
+  last_stamp_s_ = -1e300;  // a new session may replay older recordings
+}
+
+SweepOutcome MapMaintainer::processSweep(Sweep sweep, const Eigen::Isometry3d& prior_pose) {
+  SweepOutcome out;
+  ++counters_.sweeps;
+  out.corrected_pose = prior_pose;
+  const auto refuse = [&](const std::string& why) {
+    ++counters_.refused_sweeps;
+    out.error = why;
+    return out;
+  };
+  if (!std::isfinite(sweep.stamp_s)) return refuse("sweep stamp is not finite");
+  if (sweep.stamp_s <= last_stamp_s_) {
+    return refuse(sweep.stamp_s == last_stamp_s_ ? "duplicate sweep stamp"
+                                                 : "sweep stamp older than the previous one");
+  }
+  if (!prior_pose.matrix().allFinite()) return refuse("prior pose is not finite");
+  try {
+    out.rejected_points = sanitizeSweep(&sweep, params_.reading_filters.min_range_m,
+                                        params_.reading_filters.max_range_m);
+  } catch (const std::invalid_argument& e) {
+    return refuse(e.what());
+  }
+  if (sweep.points.empty()) return refuse("sweep has no valid point");
+  last_stamp_s_ = sweep.stamp_s;
+  out.processed = true;
+
+  if (mode_ == Mode::kMapping && !session_counted_) {
+    ++map_->metadata().sessions_seen;
+    session_counted_ = true;
+  }
+  if (map_->empty()) {
+    if (mode_ != Mode::kMapping) {
+      out.processed = false;
+      return refuse("localization mode with an empty map");
+    }
+    out.added = map_->addPoints(sweep.points, sweep.stamp_s, params_.dynamic.prior_dynamic);
+    map_->rebuildIndex();
+    out.index_rebuilt = true;
+    out.map_initialised = true;
+    out.registration.accepted = true;
+    out.registration.transform = correction_;
+    out.corrected_pose = correction_ * prior_pose;
+    return out;
+  }
+
+  const Eigen::Isometry3d guess = correction_;
+  out.registration =
+      icp_.registerPoints(sweep.points, *map_, guess, (guess * prior_pose).translation());
+  if (!out.registration.accepted) {
+    ++counters_.registrations_rejected;
+    out.corrected_pose = guess * prior_pose;
+    return out;  // a misregistered sweep must not enter the map
+  }
+  ++counters_.registrations_accepted;
+  correction_ = out.registration.transform;
+  out.corrected_pose = correction_ * prior_pose;
+  // The registration covariance is about the prior base_link position (guess applied).
+
+  if (mode_ == Mode::kMapping) {
+    const Eigen::Isometry3f T = correction_.cast<float>();
+    for (auto& p : sweep.points) p = T * p;
+    for (auto& o : sweep.origins) o = T * o;
+    out.dynamic = dynamic_.update(sweep, map_.get());
+    out.added = map_->addPoints(sweep.points, sweep.stamp_s, params_.dynamic.prior_dynamic);
+    out.index_rebuilt = map_->rebuildIndexIfStale();
+  }
+  return out;
+}
+
+}  // namespace asv_map_maintenance

@@ -1,0 +1,109 @@
+#include "asv_map_maintenance/point_filters.h"
+
+#include "asv_map_maintenance/sweep.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+#include <stdexcept>
+#include <unordered_map>
+
+namespace asv_map_maintenance {
+
+std::uint64_t voxelKey(const Eigen::Vector3f& p, float inverse_voxel_size) {
+  constexpr std::int64_t kOffset = 1 << 20;
+  constexpr std::uint64_t kMask = (1u << 21) - 1u;
+  const auto axis = [&](float v) {
+    const std::int64_t i = static_cast<std::int64_t>(std::floor(v * inverse_voxel_size)) + kOffset;
+    return static_cast<std::uint64_t>(i) & kMask;
+  };
+  return (axis(p.x()) << 42) | (axis(p.y()) << 21) | axis(p.z());
+}
+
+std::vector<Eigen::Vector3f> voxelFilter(const std::vector<Eigen::Vector3f>& points,
+                                         double voxel_size_m) {
+  if (voxel_size_m <= 0.0) return points;
+  const float inv = static_cast<float>(1.0 / voxel_size_m);
+  struct Acc {
+    Eigen::Vector3d sum;
+    int count;
+  };
+  std::unordered_map<std::uint64_t, std::size_t> slot_of_voxel;
+  slot_of_voxel.reserve(points.size());
+  std::vector<Acc> acc;
+  acc.reserve(points.size() / 2 + 1);
+  for (const auto& p : points) {
+    const auto it = slot_of_voxel.emplace(voxelKey(p, inv), acc.size());
+    if (it.second) {
+      acc.push_back(Acc{p.cast<double>(), 1});
+    } else {
+      acc[it.first->second].sum += p.cast<double>();
+      ++acc[it.first->second].count;
+    }
+  }
+  std::vector<Eigen::Vector3f> out;
+  out.reserve(acc.size());
+  for (const auto& a : acc) out.push_back((a.sum / a.count).cast<float>());
+  return out;
+}
+
+std::vector<Eigen::Vector3f> randomSubsample(const std::vector<Eigen::Vector3f>& points,
+                                             std::size_t max_points, std::uint32_t seed) {
+  if (points.size() <= max_points) return points;
+  std::vector<std::size_t> order(points.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::mt19937 rng(seed);
+  // Partial Fisher-Yates: the first max_points entries become a uniform sample.
+  for (std::size_t i = 0; i < max_points; ++i) {
+    std::uniform_int_distribution<std::size_t> pick(i, order.size() - 1);
+    std::swap(order[i], order[pick(rng)]);
+  }
+  order.resize(max_points);
+  std::sort(order.begin(), order.end());
+  std::vector<Eigen::Vector3f> out;
+  out.reserve(max_points);
+  for (const auto i : order) out.push_back(points[i]);
+  return out;
+}
+
+SweepRejections sanitizeSweep(Sweep* sweep, double min_range_m, double max_range_m) {
+  const std::size_t n = sweep->points.size();
+  if (sweep->origins.size() != n) {
+    throw std::invalid_argument("sweep has " + std::to_string(n) + " points but " +
+                                std::to_string(sweep->origins.size()) + " origins");
+  }
+  const bool has_times = !sweep->time_offsets_s.empty();
+  if (has_times && sweep->time_offsets_s.size() != n) {
+    throw std::invalid_argument("sweep has " + std::to_string(n) + " points but " +
+                                std::to_string(sweep->time_offsets_s.size()) + " time offsets");
+  }
+  SweepRejections rejected;
+  const double min2 = min_range_m * min_range_m;
+  const double max2 = max_range_m * max_range_m;
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3f& p = sweep->points[i];
+    const Eigen::Vector3f& o = sweep->origins[i];
+    const bool time_ok = !has_times || std::isfinite(sweep->time_offsets_s[i]);
+    if (!p.allFinite() || !o.allFinite() || !time_ok) {
+      ++rejected.non_finite;
+      continue;
+    }
+    const double r2 = (p - o).squaredNorm();
+    if (r2 < min2 || r2 > max2) {
+      ++rejected.out_of_range;
+      continue;
+    }
+    sweep->points[kept] = p;
+    sweep->origins[kept] = o;
+    if (has_times) sweep->time_offsets_s[kept] = sweep->time_offsets_s[i];
+    ++kept;
+  }
+  sweep->points.resize(kept);
+  sweep->origins.resize(kept);
+  if (has_times) sweep->time_offsets_s.resize(kept);
+  return rejected;
+}
+
+}  // namespace asv_map_maintenance

@@ -1,0 +1,164 @@
+#include "asv_map_maintenance/point_map.h"
+
+#include "asv_map_maintenance/point_filters.h"
+
+#include <Eigen/Eigenvalues>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace asv_map_maintenance {
+
+namespace {
+const Eigen::Vector3f kNoNormal =
+    Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+}
+
+PointMap::PointMap(const MapParams& map_params, const MapFilterParams& filter_params)
+    : params_(map_params), filter_params_(filter_params) {}
+
+void PointMap::clear() {
+  positions_.clear();
+  normals_.clear();
+  p_dynamic_.clear();
+  observations_.clear();
+  first_seen_s_.clear();
+  last_seen_s_.clear();
+  tree_.clear();
+  indexed_count_ = 0;
+  pending_voxels_.clear();
+  metadata_.sessions_seen = 0;
+}
+
+void PointMap::appendRaw(const Eigen::Vector3f& position, const Eigen::Vector3f& normal,
+                         float p_dynamic, std::uint32_t observations, double first_seen_s,
+                         double last_seen_s) {
+  positions_.push_back(position);
+  normals_.push_back(normal);
+  p_dynamic_.push_back(p_dynamic);
+  observations_.push_back(observations);
+  first_seen_s_.push_back(first_seen_s);
+  last_seen_s_.push_back(last_seen_s);
+}
+
+AddPointsResult PointMap::addPoints(const std::vector<Eigen::Vector3f>& points, double stamp_s,
+                                    double prior_dynamic) {
+  AddPointsResult result;
+  const float d = static_cast<float>(params_.new_point_distance_m);
+  const float inv_voxel = 1.0f / d;
+  for (const auto& p : points) {
+    if (!p.allFinite()) throw std::invalid_argument("PointMap::addPoints: non-finite point");
+    float d2 = 0.f;
+    if (tree_.nearest(p, d * d, &d2) >= 0) {
+      ++result.near_existing;
+      continue;
+    }
+    if (!pending_voxels_.insert(voxelKey(p, inv_voxel)).second) {
+      ++result.near_existing;
+      continue;
+    }
+    if (static_cast<std::int64_t>(positions_.size()) >= params_.max_points) {
+      ++result.map_full;
+      continue;
+    }
+    appendRaw(p, kNoNormal, static_cast<float>(prior_dynamic), 1u, stamp_s, stamp_s);
+    ++result.added;
+  }
+  return result;
+}
+
+bool PointMap::indexStale() const {
+  const std::size_t pending = positions_.size() - indexed_count_;
+  if (pending == 0) return false;
+  if (indexed_count_ == 0) return true;
+  return static_cast<double>(pending) >
+         params_.rebuild_fraction * static_cast<double>(indexed_count_);
+}
+
+bool PointMap::rebuildIndexIfStale() {
+  if (!indexStale()) return false;
+  rebuildIndex();
+  return true;
+}
+
+void PointMap::rebuildIndex() {
+  tree_.build(positions_, filter_params_.kdtree_leaf_size);
+  const std::size_t first_new = indexed_count_;
+  indexed_count_ = positions_.size();
+  pending_voxels_.clear();
+  std::vector<int> idx;
+  std::vector<float> d2;
+  for (std::size_t i = first_new; i < positions_.size(); ++i) {
+    if (!normals_[i].allFinite()) computeNormal(i, &idx, &d2);
+  }
+}
+
+void PointMap::recomputeAllNormals() {
+  if (indexed_count_ != positions_.size()) rebuildIndex();
+  std::vector<int> idx;
+  std::vector<float> d2;
+  for (std::size_t i = 0; i < positions_.size(); ++i) computeNormal(i, &idx, &d2);
+}
+
+void PointMap::computeNormal(std::size_t i, std::vector<int>* idx, std::vector<float>* d2) {
+  const float r = static_cast<float>(filter_params_.normal_max_radius_m);
+  tree_.knn(positions_[i], filter_params_.normal_knn, r * r, idx, d2);
+  if (idx->size() < 3) {
+    normals_[i] = kNoNormal;
+    return;
+  }
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const int j : *idx) mean += positions_[j].cast<double>();
+  mean /= static_cast<double>(idx->size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const int j : *idx) {
+    const Eigen::Vector3d v = positions_[j].cast<double>() - mean;
+    cov += v * v.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  // A line or a single repeated point has no plane: its normal stays undefined.
+  if (eig.eigenvalues()(1) <= 1e-12 * std::max(1.0, eig.eigenvalues()(2))) {
+    normals_[i] = kNoNormal;
+    return;
+  }
+  normals_[i] = eig.eigenvectors().col(0).cast<float>().normalized();
+}
+
+std::vector<std::size_t> PointMap::staticIndices() const {
+  std::vector<std::size_t> out;
+  for (std::size_t i = 0; i < p_dynamic_.size(); ++i) {
+    if (p_dynamic_[i] < params_.static_probability_threshold) out.push_back(i);
+  }
+  return out;
+}
+
+std::vector<std::size_t> PointMap::dynamicIndices() const {
+  std::vector<std::size_t> out;
+  for (std::size_t i = 0; i < p_dynamic_.size(); ++i) {
+    if (p_dynamic_[i] >= params_.dynamic_probability_threshold) out.push_back(i);
+  }
+  return out;
+}
+
+std::vector<std::size_t> PointMap::indicesWithin(const Eigen::Vector3f& center,
+                                                 double radius_m) const {
+  std::vector<int> found;
+  tree_.radius(center, static_cast<float>(radius_m), &found);
+  std::vector<std::size_t> out(found.begin(), found.end());
+  const double r2 = radius_m * radius_m;
+  for (std::size_t i = indexed_count_; i < positions_.size(); ++i) {
+    if ((positions_[i] - center).squaredNorm() <= r2) out.push_back(i);
+  }
+  return out;
+}
+
+std::size_t PointMap::memoryBytes() const {
+  return positions_.capacity() * sizeof(Eigen::Vector3f) +
+         normals_.capacity() * sizeof(Eigen::Vector3f) + p_dynamic_.capacity() * sizeof(float) +
+         observations_.capacity() * sizeof(std::uint32_t) +
+         first_seen_s_.capacity() * sizeof(double) + last_seen_s_.capacity() * sizeof(double) +
+         tree_.memoryBytes();
+}
+
+}  // namespace asv_map_maintenance

@@ -1,0 +1,25 @@
+// PointCloud2 <-> core types. Fields are read by name (the laser assembler's layout is not
+// included as a header): x y z (required), origin_x origin_y origin_z (required), t_offset
+// (optional), all FLOAT32.
+#pragma once
+
+#include "asv_map_maintenance/point_map.h"
+#include "asv_map_maintenance/sweep.h"
+
+#include <sensor_msgs/PointCloud2.h>
+
+#include <string>
+#include <vector>
+
+namespace asv_map_maintenance {
+
+/// Fills `sweep` (stamp from the header); returns false with `error` set on a malformed cloud.
+bool sweepFromCloud(const sensor_msgs::PointCloud2& cloud, Sweep* sweep, std::string* error);
+
+/// Map points (all, or `subset`) as x y z normal_x normal_y normal_z p_dynamic (FLOAT32) and
+/// observations (UINT32).
+sensor_msgs::PointCloud2Ptr cloudFromMap(const PointMap& map,
+                                         const std::vector<std::size_t>* subset,
+                                         const std::string& frame_id);
+
+}  // namespace asv_map_maintenance

@@ -1,0 +1,306 @@
+#include "map_maintenance_ros.h"
+
+#include "asv_map_maintenance/map_io.h"
+#include "cloud_conversion.h"
+
+#include <asv_common/strict_config.h>
+#include <nav_msgs/Odometry.h>
+#include <nodelet/nodelet.h>
+#include <tf2_eigen/tf2_eigen.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace asv_map_maintenance {
+
+namespace {
+enum MapTopic { kFullMap = 0, kStaticMap = 1, kDynamicPoints = 2 };
+
+std::string stemOf(const std::string& path) {
+  const std::string ext = ".pcd";
+  if (path.size() > ext.size() && path.compare(path.size() - ext.size(), ext.size(), ext) == 0) {
+    return path.substr(0, path.size() - ext.size());
+  }
+  return path;
+}
+}  // namespace
+
+MapMaintenanceRos::MapMaintenanceRos(ros::NodeHandle nh, ros::NodeHandle pnh,
+                                     const std::string& name)
+    : name_(name), tf_listener_(tf_buffer_) {
+  std::string config_file;
+  if (!pnh.getParam("config_file", config_file)) {
+    throw std::runtime_error(name +
+                             ": private parameter ~config_file (path of the YAML) is not set");
+  }
+  auto config = asv_common::StrictConfig::fromFile(config_file);
+  ros_params_ = readNodeParams(&config);
+  const NodeParams& rp = ros_params_;
+  const MapMaintenanceParams params = readParams(&config);
+  config.finish();  // throws ConfigError naming every missing, unknown or out-of-range key
+
+  maintainer_.reset(new MapMaintainer(params));
+  Mode mode = Mode::kMapping;
+  parseMode(rp.initial_mode, &mode);
+  maintainer_->setMode(mode);
+  if (rp.load_map_on_start) {
+    maintainer_->loadMap(rp.map_file);  // a corrupt or mismatched file stops start-up
+    NODELET_INFO("loaded map %s: %zu points, %u sessions", rp.map_file.c_str(),
+                 maintainer_->map().size(), maintainer_->map().metadata().sessions_seen);
+  }
+
+  odom_pub_ = nh.advertise<nav_msgs::Odometry>("icp_odom", 10);
+  map_pub_ = nh.advertise<sensor_msgs::PointCloud2>(
+      "point_map", 1,
+      [this](const ros::SingleSubscriberPublisher& p) { onMapSubscriber(p, kFullMap); });
+  static_pub_ = nh.advertise<sensor_msgs::PointCloud2>(
+      "static_map", 1,
+      [this](const ros::SingleSubscriberPublisher& p) { onMapSubscriber(p, kStaticMap); });
+  dynamic_pub_ = nh.advertise<sensor_msgs::PointCloud2>(
+      "dynamic_points", 1,
+      [this](const ros::SingleSubscriberPublisher& p) { onMapSubscriber(p, kDynamicPoints); });
+  services_.push_back(pnh.advertiseService("save_map", &MapMaintenanceRos::onSaveMap, this));
+  services_.push_back(pnh.advertiseService("load_map", &MapMaintenanceRos::onLoadMap, this));
+  services_.push_back(pnh.advertiseService("reset", &MapMaintenanceRos::onReset, this));
+  services_.push_back(pnh.advertiseService("set_mode", &MapMaintenanceRos::onSetMode, this));
+  services_.push_back(pnh.advertiseService("get_mode", &MapMaintenanceRos::onGetMode, this));
+  services_.push_back(
+      pnh.advertiseService("get_bounded_map", &MapMaintenanceRos::onGetBoundedMap, this));
+  services_.push_back(
+      pnh.advertiseService("correct_pose", &MapMaintenanceRos::onCorrectPose, this));
+  // The sweep is always needed (it builds the map), so this subscription is not lazy.
+  sweep_sub_ = nh.subscribe("laser/sweep", 2, &MapMaintenanceRos::onSweep, this);
+  NODELET_INFO("map maintenance ready in %s mode (config %s)", rp.initial_mode.c_str(),
+               config_file.c_str());
+}
+
+bool MapMaintenanceRos::lookupPrior(const ros::Time& stamp, Eigen::Isometry3d* pose,
+                                    std::string* error) {
+  try {
+    const auto tf =
+        tf_buffer_.lookupTransform(maintainer_->params().frame.frame_id, ros_params_.base_frame,
+                                   stamp, ros::Duration(ros_params_.tf_timeout_s));
+    *pose = tf2::transformToEigen(tf);
+    return true;
+  } catch (const tf2::TransformException& e) {
+    *error = e.what();
+    return false;
+  }
+}
+
+void MapMaintenanceRos::onSweep(const sensor_msgs::PointCloud2ConstPtr& cloud) {
+  const std::string& map_frame = maintainer_->params().frame.frame_id;
+  if (cloud->header.frame_id != map_frame) {
+    NODELET_WARN_THROTTLE(5.0, "sweep in frame '%s', expected '%s': dropped",
+                          cloud->header.frame_id.c_str(), map_frame.c_str());
+    return;
+  }
+  Sweep sweep;
+  std::string error;
+  if (!sweepFromCloud(*cloud, &sweep, &error)) {
+    NODELET_WARN_THROTTLE(5.0, "malformed sweep dropped: %s", error.c_str());
+    return;
+  }
+  Eigen::Isometry3d prior;
+  if (!lookupPrior(cloud->header.stamp, &prior, &error)) {
+    NODELET_WARN_THROTTLE(5.0, "no prior %s -> %s at the sweep time: %s", map_frame.c_str(),
+                          ros_params_.base_frame.c_str(), error.c_str());
+    return;
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  const SweepOutcome out = maintainer_->processSweep(std::move(sweep), prior);
+  if (!out.processed) {
+    NODELET_WARN_THROTTLE(5.0, "sweep refused: %s (%zu refused so far)", out.error.c_str(),
+                          maintainer_->counters().refused_sweeps);
+    return;
+  }
+  if (out.rejected_points.non_finite + out.rejected_points.out_of_range > 0) {
+    NODELET_DEBUG("sweep: %zu non-finite and %zu out-of-range points dropped",
+                  out.rejected_points.non_finite, out.rejected_points.out_of_range);
+  }
+  if (!out.registration.accepted) {
+    NODELET_WARN_THROTTLE(5.0, "registration rejected, prior kept: %s",
+                          out.registration.reason.c_str());
+  } else {
+    nav_msgs::OdometryPtr odom(new nav_msgs::Odometry);
+    odom->header.stamp = cloud->header.stamp;
+    odom->header.frame_id = map_frame;
+    odom->child_frame_id = ros_params_.base_frame;
+    odom->pose.pose = tf2::toMsg(out.corrected_pose);
+    for (int r = 0; r < 6; ++r)
+      for (int c = 0; c < 6; ++c)
+        odom->pose.covariance[6 * r + c] = out.registration.covariance(r, c);
+    odom->twist.covariance[0] = -1.0;  // no twist estimate
+    odom_pub_.publish(odom);
+    NODELET_DEBUG("registered in %d iterations, overlap %.2f, rms %.3f m, %zu points added",
+                  out.registration.iterations, out.registration.overlap_ratio,
+                  out.registration.residual_rms_m, out.added.added);
+  }
+  if (out.added.map_full > 0) {
+    NODELET_WARN_THROTTLE(30.0, "map full (%zu points): %zu new points refused",
+                          maintainer_->map().size(), out.added.map_full);
+  }
+  ++processed_sweeps_;
+  if (processed_sweeps_ % static_cast<std::size_t>(ros_params_.publish_map_every_n_sweeps) == 0) {
+    publishMaps(cloud->header.stamp);
+  }
+}
+
+void MapMaintenanceRos::publishMaps(const ros::Time& stamp) {
+  const PointMap& map = maintainer_->map();
+  const std::string& frame = map.metadata().frame_id;
+  // Lazy: a map is converted only when someone listens.
+  if (map_pub_.getNumSubscribers() > 0) {
+    auto msg = cloudFromMap(map, nullptr, frame);
+    msg->header.stamp = stamp;
+    map_pub_.publish(msg);
+  }
+  if (static_pub_.getNumSubscribers() > 0) {
+    const auto idx = map.staticIndices();
+    auto msg = cloudFromMap(map, &idx, frame);
+    msg->header.stamp = stamp;
+    static_pub_.publish(msg);
+  }
+  if (dynamic_pub_.getNumSubscribers() > 0) {
+    const auto idx = map.dynamicIndices();
+    auto msg = cloudFromMap(map, &idx, frame);
+    msg->header.stamp = stamp;
+    dynamic_pub_.publish(msg);
+  }
+}
+
+void MapMaintenanceRos::onMapSubscriber(const ros::SingleSubscriberPublisher& pub, int which) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const PointMap& map = maintainer_->map();
+  std::vector<std::size_t> idx;
+  if (which == kStaticMap) idx = map.staticIndices();
+  if (which == kDynamicPoints) idx = map.dynamicIndices();
+  auto msg = cloudFromMap(map, which == kFullMap ? nullptr : &idx, map.metadata().frame_id);
+  msg->header.stamp = ros::Time::now();
+  pub.publish(msg);
+}
+
+bool MapMaintenanceRos::onSaveMap(MapFile::Request& req, MapFile::Response& res) {
+  const std::string path = req.path.empty() ? ros_params_.map_file : req.path;
+  if (path.empty()) {
+    res.success = false;
+    res.message = "no path given and ros.map_file is empty";
+    return true;
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  try {
+    const PointMap& map = maintainer_->map();
+    maintainer_->saveMap(path);
+    const auto static_idx = map.staticIndices();
+    const auto dynamic_idx = map.dynamicIndices();
+    saveMap(map, stemOf(path) + "_static.pcd", &static_idx);
+    saveMap(map, stemOf(path) + "_dynamic.pcd", &dynamic_idx);
+    res.success = true;
+    res.message = "saved " + std::to_string(map.size()) + " points to " + path + " (" +
+                  std::to_string(static_idx.size()) + " static, " +
+                  std::to_string(dynamic_idx.size()) + " dynamic alongside)";
+    NODELET_INFO("%s", res.message.c_str());
+  } catch (const std::exception& e) {
+    res.success = false;
+    res.message = e.what();
+    NODELET_ERROR("save_map failed: %s", e.what());
+  }
+  return true;
+}
+
+bool MapMaintenanceRos::onLoadMap(MapFile::Request& req, MapFile::Response& res) {
+  const std::string path = req.path.empty() ? ros_params_.map_file : req.path;
+  std::lock_guard<std::mutex> lock(mutex_);
+  try {
+    if (path.empty()) throw MapIoError("no path given and ros.map_file is empty");
+    maintainer_->loadMap(path);
+    res.success = true;
+    res.message = "loaded " + std::to_string(maintainer_->map().size()) + " points from " + path;
+    NODELET_INFO("%s", res.message.c_str());
+  } catch (const std::exception& e) {
+    res.success = false;
+    res.message = std::string(e.what()) + "; the current map is kept";
+    NODELET_ERROR("load_map refused: %s", res.message.c_str());
+  }
+  return true;
+}
+
+bool MapMaintenanceRos::onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  maintainer_->reset();
+  res.success = true;
+  res.message = "map emptied, correction and stamps forgotten";
+  NODELET_INFO("%s", res.message.c_str());
+  return true;
+}
+
+bool MapMaintenanceRos::onSetMode(SetMode::Request& req, SetMode::Response& res) {
+  Mode mode;
+  if (!parseMode(req.mode, &mode)) {
+    res.success = false;
+    res.message = "unknown mode '" + req.mode + "' (mapping or localization)";
+    return true;
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  maintainer_->setMode(mode);
+  res.success = true;
+  res.message = std::string("mode ") + modeName(mode);
+  NODELET_INFO("%s", res.message.c_str());
+  return true;
+}
+
+bool MapMaintenanceRos::onGetMode(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  res.success = true;
+  res.message = modeName(maintainer_->mode());
+  return true;
+}
+
+bool MapMaintenanceRos::onGetBoundedMap(GetBoundedMap::Request& req, GetBoundedMap::Response& res) {
+  const Eigen::Vector3d c(req.center.x, req.center.y, req.center.z);
+  if (!c.allFinite() || !std::isfinite(req.radius_m) || req.radius_m <= 0.0 || req.radius_m > 1e5) {
+    res.success = false;
+    res.message = "center must be finite and radius_m in (0, 1e5] m";
+    return true;
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  const PointMap& map = maintainer_->map();
+  const auto idx = map.indicesWithin(c.cast<float>(), req.radius_m);
+  res.map = *cloudFromMap(map, &idx, map.metadata().frame_id);
+  res.map.header.stamp = ros::Time::now();
+  res.success = true;
+  res.message = std::to_string(idx.size()) + " points";
+  return true;
+}
+
+bool MapMaintenanceRos::onCorrectPose(CorrectPose::Request& req, CorrectPose::Response& res) {
+  const std::string& map_frame = maintainer_->params().frame.frame_id;
+  if (req.pose.header.frame_id != map_frame) {
+    res.success = false;
+    res.message = "pose must be in '" + map_frame + "'";
+    return true;
+  }
+  Eigen::Isometry3d pose;
+  tf2::fromMsg(req.pose.pose, pose);
+  Eigen::Isometry3d prior;
+  std::string error;
+  if (!lookupPrior(req.pose.header.stamp, &prior, &error)) {
+    res.success = false;
+    res.message = "no prior at the pose's stamp: " + error;
+    return true;
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  try {
+    maintainer_->correctPose(pose, prior);
+  } catch (const std::exception& e) {
+    res.success = false;
+    res.message = e.what();
+    return true;
+  }
+  res.success = true;
+  res.message = "correction set";
+  NODELET_INFO("correct_pose: correction set by operator");
+  return true;
+}
+
+}  // namespace asv_map_maintenance

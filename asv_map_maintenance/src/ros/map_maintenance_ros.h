@@ -1,0 +1,56 @@
+// ROS wrapper of MapMaintainer: /laser/sweep in, icp_odom / point_map / static_map /
+// dynamic_points out, map services. Holds no algorithm. Used by the nodelet (and, through the
+// nodelet loader, by map_maintenance_node).
+#pragma once
+
+#include "asv_map_maintenance/map_maintainer.h"
+
+#include <asv_map_maintenance/CorrectPose.h>
+#include <asv_map_maintenance/GetBoundedMap.h>
+#include <asv_map_maintenance/MapFile.h>
+#include <asv_map_maintenance/SetMode.h>
+#include <ros/ros.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <std_srvs/Trigger.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <memory>
+#include <mutex>
+#include <string>
+
+namespace asv_map_maintenance {
+
+class MapMaintenanceRos {
+ public:
+  /// Throws std::runtime_error (naming every bad key) when the configuration is invalid.
+  MapMaintenanceRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std::string& name);
+  /// Used by the NODELET_* logging macros.
+  const std::string& getName() const { return name_; }
+
+ private:
+  void onSweep(const sensor_msgs::PointCloud2ConstPtr& cloud);
+  void publishMaps(const ros::Time& stamp);
+  void onMapSubscriber(const ros::SingleSubscriberPublisher& pub, int which);
+  bool onSaveMap(MapFile::Request& req, MapFile::Response& res);
+  bool onLoadMap(MapFile::Request& req, MapFile::Response& res);
+  bool onReset(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  bool onSetMode(SetMode::Request& req, SetMode::Response& res);
+  bool onGetMode(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  bool onGetBoundedMap(GetBoundedMap::Request& req, GetBoundedMap::Response& res);
+  bool onCorrectPose(CorrectPose::Request& req, CorrectPose::Response& res);
+  bool lookupPrior(const ros::Time& stamp, Eigen::Isometry3d* pose, std::string* error);
+
+  std::string name_;
+  NodeParams ros_params_;
+  std::unique_ptr<MapMaintainer> maintainer_;
+  std::mutex mutex_;  // sweeps and services may run on different threads of a nodelet manager
+  tf2_ros::Buffer tf_buffer_;
+  tf2_ros::TransformListener tf_listener_;
+  ros::Subscriber sweep_sub_;
+  ros::Publisher odom_pub_, map_pub_, static_pub_, dynamic_pub_;
+  std::vector<ros::ServiceServer> services_;
+  std::size_t processed_sweeps_ = 0;
+};
+
+}  // namespace asv_map_maintenance

@@ -1,0 +1,196 @@
+// Dynamic probability: the ICRA 2014 rule on hand-computed pairs, and whole scenes with known truth
+// (static structure seen repeatedly, a boat that left between sessions, occluded points).
+#include "asv_map_maintenance/dynamic_probability.h"
+#include "test_scenes.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace asv_map_maintenance;
+
+namespace {
+constexpr float kEps = 1e-4f;
+
+// Map of `scene` from one sweep at `origin`, normals computed.
+PointMap mapOf(const asv_test::Scene& scene, const Eigen::Vector3f& origin,
+               const MapMaintenanceParams& p, double stamp_s) {
+  PointMap map(p.map, p.map_filters);
+  asv_test::ScanPattern pattern;
+  const Sweep s = asv_test::castSweep(scene, origin, origin, pattern, stamp_s);
+  map.addPoints(s.points, stamp_s, p.dynamic.prior_dynamic);
+  map.rebuildIndex();
+  return map;
+}
+}  // namespace
+
+TEST(DynamicRule, ConfirmedPointBecomesStaticByHand) {
+  DynamicParams p;  // defaults of config/map_maintenance.yaml
+  bool updated = false, confirmed = false;
+  // Reading exactly on a surface facing the sensor: w_v = w_d1 = 1, w_d2 = eps, w_p2 = 1.
+  const float q = updatedDynamicProbability(p, 0.5f, {10.f, 0.f, 0.f}, {10.f, 0.f, 0.f}, 0.f,
+                                            {-1.f, 0.f, 0.f}, &updated, &confirmed);
+  const float w_d1 = kEps + (1.f - kEps);
+  const float w_v = kEps + (1.f - kEps);
+  const float c2 = w_v * w_d1, c1 = 1.f - c2;
+  const float dyn = c1 * 0.5f + c2 * kEps * (0.01f * 0.5f + 0.99f * 0.5f);
+  const float stat = c1 * 0.5f + c2 * 1.f * (0.99f * 0.5f + 0.01f * 0.5f);
+  EXPECT_TRUE(updated);
+  EXPECT_TRUE(confirmed);
+  EXPECT_NEAR(q, dyn / (dyn + stat), 1e-6);
+  EXPECT_LT(q, 1e-3f);
+}
+
+TEST(DynamicRule, SeenThroughPointBecomesDynamicAndLatches) {
+  DynamicParams p;
+  bool updated = false, confirmed = false;
+  // The ray passes the map point at 10 m and hits something at 20 m: w_d2 = 1, w_p2 = eps.
+  float q = updatedDynamicProbability(p, 0.5f, {20.f, 0.f, 0.f}, {10.f, 0.f, 0.f}, 0.f,
+                                      {-1.f, 0.f, 0.f}, &updated, &confirmed);
+  const float dyn = 1.f * (0.01f * 0.5f + 0.99f * 0.5f);
+  const float stat = kEps * (0.99f * 0.5f + 0.01f * 0.5f);
+  EXPECT_TRUE(updated);
+  EXPECT_FALSE(confirmed);
+  EXPECT_NEAR(q, dyn / (dyn + stat), 1e-5);
+  // Above max_dynamic the value is latched at max_dynamic, even if the point is confirmed later.
+  q = updatedDynamicProbability(p, q, {10.f, 0.f, 0.f}, {10.f, 0.f, 0.f}, 0.f, {-1.f, 0.f, 0.f},
+                                &updated, &confirmed);
+  EXPECT_FLOAT_EQ(q, static_cast<float>(p.max_dynamic));
+}
+
+TEST(DynamicRule, OccludedPointIsNotUpdatedAndGrazingViewWeighsLittle) {
+  DynamicParams p;
+  bool updated = true, confirmed = true;
+  // The map point lies 5 m behind the reading (beyond eps_d + d_max = 0.02 + 0.5 m).
+  const float q = updatedDynamicProbability(p, 0.3f, {10.f, 0.f, 0.f}, {15.f, 0.f, 0.f}, 0.f,
+                                            {-1.f, 0.f, 0.f}, &updated, &confirmed);
+  EXPECT_FALSE(updated);
+  EXPECT_EQ(q, 0.3f);
+  // At the angular limit w_d1 = eps: the evidence barely moves P.
+  const float edge = updatedDynamicProbability(p, 0.5f, {20.f, 0.f, 0.f}, {10.f, 0.f, 0.f},
+                                               static_cast<float>(p.max_angle_rad),
+                                               {-1.f, 0.f, 0.f}, &updated, &confirmed);
+  EXPECT_NEAR(edge, 0.5f, 1e-3f);
+}
+
+TEST(DynamicScene, StaticSceneSeenRepeatedlyEndsStatic) {
+  MapMaintenanceParams p;
+  const asv_test::Scene scene = asv_test::harbourScene();
+  PointMap map = mapOf(scene, {0.f, 0.f, 1.5f}, p, 0.0);
+  DynamicProbabilityUpdater updater(p.dynamic);
+  asv_test::ScanPattern pattern;
+  pattern.azimuth_step_rad = 0.0107f;  // other samples than the map's
+  pattern.range_noise_m = 0.005f;
+  for (int k = 0; k < 6; ++k) {
+    pattern.seed = 100 + k;
+    const Eigen::Vector3f start(0.3f * k, -0.2f * k, 1.5f), end(0.3f * k + 1.f, -0.2f * k, 1.5f);
+    const Sweep s = asv_test::castSweep(scene, start, end, pattern, 10.0 * (k + 1));
+    const DynamicUpdateStats st = updater.update(s, &map);
+    EXPECT_GT(st.chunks, 1u);  // the origin moved during the sweep
+    EXPECT_GT(st.updated, map.size() / 2);
+  }
+  // Ground seen at grazing incidence far away is the rule's known weak spot (neighbouring rays
+  // land metres apart, w_v is small): P creeps just above 0.5 there. Within 15 m every surface
+  // is seen at a useful incidence and must end static; nowhere may a point become clearly dynamic.
+  std::size_t in_view = 0, confirmed = 0, near = 0, near_static = 0, clearly_dynamic = 0;
+  double mean_p = 0.0;
+  for (std::size_t i = 0; i < map.size(); ++i) {
+    if (map.pDynamic()[i] == 0.5f) continue;  // never in view of a later sweep
+    ++in_view;
+    if (map.lastSeen()[i] > 0.0) ++confirmed;
+    mean_p += map.pDynamic()[i];
+    if (map.pDynamic()[i] > 0.9f) ++clearly_dynamic;
+    if ((map.positions()[i] - Eigen::Vector3f(0.f, 0.f, 1.5f)).norm() < 15.f) {
+      ++near;
+      if (map.pDynamic()[i] < 0.5f) ++near_static;
+    }
+  }
+  mean_p /= std::max<std::size_t>(1, in_view);
+  const double near_static_fraction =
+      static_cast<double>(near_static) / std::max<std::size_t>(1, near);
+  const double clearly_dynamic_fraction =
+      static_cast<double>(clearly_dynamic) / std::max<std::size_t>(1, in_view);
+  std::printf(
+      "[static scene] %zu of %zu map points in view (%zu confirmed within eps_d); within "
+      "15 m %.4f static; P > 0.9: %.4f; mean P %.4f\n",
+      in_view, map.size(), confirmed, near_static_fraction, clearly_dynamic_fraction, mean_p);
+  EXPECT_GT(in_view, map.size() * 3 / 4);
+  EXPECT_GT(confirmed, map.size() / 4);
+  EXPECT_GT(near, map.size() / 4);
+  EXPECT_GT(near_static_fraction, 0.98);
+  EXPECT_LT(clearly_dynamic_fraction, 0.01);
+  EXPECT_LT(mean_p, 0.25);
+}
+
+TEST(DynamicScene, BoatThatLeftEndsDynamicOccludedPointsUntouched) {
+  MapMaintenanceParams p;
+  // Session 1: a moored boat (box) in front of the boathouse wall.
+  asv_test::Scene with_boat = asv_test::harbourScene();
+  const asv_test::Box boat{{3.f, 3.5f, 0.f}, {5.f, 7.5f, 1.2f}};
+  with_boat.boxes.push_back(boat);
+  // Session 1 also passed behind the boathouse, so its far wall (x = 16) is in the map.
+  PointMap map(p.map, p.map_filters);
+  for (const Eigen::Vector3f& o :
+       {Eigen::Vector3f(-2.f, 5.f, 1.5f), Eigen::Vector3f(20.f, 6.f, 1.5f)}) {
+    const Sweep s = asv_test::castSweep(with_boat, o, o, asv_test::ScanPattern(), 0.0);
+    map.addPoints(s.points, 0.0, p.dynamic.prior_dynamic);
+    map.rebuildIndex();
+  }
+  // Session 2 (months later): the boat is gone; sweeps from nearby origins see the wall behind.
+  DynamicProbabilityUpdater updater(p.dynamic);
+  asv_test::ScanPattern pattern;
+  pattern.azimuth_step_rad = 0.0107f;
+  const Eigen::Vector3f origin(-1.5f, 4.5f, 1.5f);
+  const auto onBoat = [&](const Eigen::Vector3f& q) {
+    return (q.array() >= boat.min.array() - 0.01f).all() &&
+           (q.array() <= boat.max.array() + 0.01f).all();
+  };
+  // Map points that session 2 cannot see: the far wall (x = 16) behind the near wall (x = 6).
+  const auto hidden = [](const Eigen::Vector3f& q) {
+    return q.x() > 15.9f && q.y() > 3.1f && q.y() < 8.9f && q.z() > 0.05f;
+  };
+  std::vector<float> hidden_before;
+  for (std::size_t i = 0; i < map.size(); ++i) {
+    if (hidden(map.positions()[i])) hidden_before.push_back(map.pDynamic()[i]);
+  }
+  for (int k = 0; k < 5; ++k) {
+    pattern.seed = 200 + k;
+    const Eigen::Vector3f o = origin + Eigen::Vector3f(0.f, 0.2f * k, 0.f);
+    updater.update(
+        asv_test::castSweep(asv_test::harbourScene(), o, o + Eigen::Vector3f(0.5f, 0.f, 0.f),
+                            pattern, 1e7 + 10.0 * k),
+        &map);
+  }
+  std::size_t boat_points = 0, boat_dynamic = 0, wall_points = 0, wall_static = 0;
+  std::vector<float> hidden_after;
+  for (std::size_t i = 0; i < map.size(); ++i) {
+    const Eigen::Vector3f& q = map.positions()[i];
+    if (hidden(q)) hidden_after.push_back(map.pDynamic()[i]);
+    if (onBoat(q)) {
+      if (map.pDynamic()[i] == 0.5f) continue;  // never in view of session 2
+      ++boat_points;
+      if (map.pDynamic()[i] > 0.5f) ++boat_dynamic;
+    } else if (std::fabs(q.x() - 6.f) < 0.01f && q.z() > 0.1f && map.lastSeen()[i] > 1e6) {
+      ++wall_points;  // the boathouse's near wall, re-observed in session 2
+      if (map.pDynamic()[i] < 0.5f) ++wall_static;
+    }
+  }
+  std::printf(
+      "[boat left] boat points in view %zu, dynamic %zu; wall points %zu, static %zu; "
+      "hidden points %zu\n",
+      boat_points, boat_dynamic, wall_points, wall_static, hidden_after.size());
+  ASSERT_GT(boat_points, 100u);
+  EXPECT_GT(static_cast<double>(boat_dynamic) / boat_points, 0.9);
+  ASSERT_GT(wall_points, 50u);
+  EXPECT_GT(static_cast<double>(wall_static) / wall_points, 0.95);
+  ASSERT_FALSE(hidden_before.empty());
+  EXPECT_EQ(hidden_before, hidden_after);  // occluded: not a single bit changed
+}
+
+TEST(DynamicScene, EmptyInputsAreNoOps) {
+  MapMaintenanceParams p;
+  PointMap map(p.map, p.map_filters);
+  DynamicProbabilityUpdater updater(p.dynamic);
+  Sweep empty;
+  EXPECT_EQ(updater.update(empty, &map).updated, 0u);
+}
