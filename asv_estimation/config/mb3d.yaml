@@ -1,0 +1,55 @@
+# Model-based 3-D EKF (paper Section 2.2). Every key is required (asv_common::StrictConfig).
+# Reorder buffer and sanity limits
+frontend:
+  reorder_buffer_s: 0.05        # [s] measurements are held this long and released in stamp order (default 0.05)
+  max_time_jump_s: 2.0          # [s] a forward stamp gap larger than this resets the filter (default 2.0)
+imu:
+  max_specific_force_mps2: 196.1  # [m/s^2] |accel| above this (20 g) is rejected as absurd (default 196.1)
+  max_angular_rate_radps: 20.0    # [rad/s] |gyro| above this is rejected as absurd (default 20.0)
+  gyro_measurement_std_radps: 0.02  # [rad/s] gyro noise per sample in the gyro update (default 0.02)
+  gyro_bias_random_walk: 2.0e-5     # [rad/s^2/sqrt(Hz)] (default 2e-5)
+gps:
+  lever_arm_flu_m: [0.0, 0.0, 0.5]  # [m] antenna from the CoG in base_link (FLU); TF overrides it in ROS (default [0, 0, 0.5])
+  gate_chi2: 16.27                  # [-] Mahalanobis gate, chi^2(3) at 99.9 % (default 16.27)
+  min_variance_m2: 0.01             # [m^2] floor on the receiver-reported variance (default 0.01)
+compass:
+  gate_chi2: 10.83                  # [-] gate, chi^2(1) at 99.9 % (default 10.83)
+  default_std_rad: 0.05             # [rad] heading noise when the message gives none (default 0.05)
+# Fossen model (paper Eq. 1-4, Table 1)
+model:
+  mass_kg: 155.0                         # [kg] m (default 155)
+  inertia_kgm2: [5.0, 2.0, 190.0]        # [kg m^2] I_phi, I_theta, I_psi (default [5, 2, 190])
+  damping: [80.0, 1000.0, 900.0, 0.5, 0.5, 200.0]  # D_x, D_y, D_z [kg/s], D_phi, D_theta, D_psi [kg m^2/s] (Table 1)
+  restoring_z: 600.0                     # [kg/s^2] G_z on (down - equilibrium_down_m) (default 600)
+  restoring_roll: 70.0                   # [kg m^2/s^2] G_phi (default 70)
+  restoring_pitch: 70.0                  # [kg m^2/s^2] G_theta (default 70)
+  equilibrium_down_m: 0.0                # [m] down coordinate of the resting CoG in the world frame (default 0)
+  integration_dt_s: 0.01                 # [s] fixed Euler step of x_{k+1} = x_k + dt xdot (default 0.01)
+  force_noise_density: 20.0              # [N/sqrt(Hz)] unmodelled force tau_e (default 20)
+  torque_noise_density: 3.0              # [N m/sqrt(Hz)] unmodelled torque tau_e, waves of a few N m (default 3)
+  max_thrust_n: 500.0                    # [N] |command| above this is rejected as absurd (default 500)
+  command_timeout_s: 1.0                 # [s] thrust falls to zero without a fresh command (default 1.0)
+  thrusters:
+    names: [port, starboard]                                 # names used in asv_msgs/ThrusterCommand
+    positions_flu_m: [-1.1, 0.5, 0.0, -1.1, -0.5, 0.0]       # [m] x y z per thruster in base_link (FLU)
+    directions_flu: [1.0, 0.0, 0.0, 1.0, 0.0, 0.0]           # unit push direction per thruster (FLU)
+initial:
+  position_std_m: 2.0               # [m] (default 2.0)
+  velocity_std_mps: 0.5             # [m/s] (default 0.5)
+  angular_rate_std_radps: 0.1       # [rad/s] (default 0.1)
+  roll_pitch_std_rad: 0.05          # [rad] (default 0.05)
+  yaw_std_rad: 0.1                  # [rad] (default 0.1)
+  gyro_bias_std_radps: 0.01         # [rad/s] (default 0.01)
+# World frame of the GPS conversion and ROS outputs (read by the ROS wrapper)
+world_frame:
+  type: local_enu                   # local_enu | lv95 (Swiss EPSG:2056, as in the paper) | utm (default local_enu)
+  datum_latitude_deg: 47.32023      # [deg] WGS84 datum of local_enu, height reference of all (default 47.32023)
+  datum_longitude_deg: 8.553017     # [deg] WGS84 (default 8.553017)
+  datum_height_m: 406.0             # [m] ellipsoidal height of the lake surface (default 406.0)
+  magnetic_declination_rad: 0.035   # [rad] east-positive, added to magnetic compass headings (~2.0 deg at Zurich, WMM 2015) (default 0.035)
+output:
+  world_frame_id: map               # frame_id of the odometry (default map)
+  base_frame_id: base_link          # child_frame_id of the odometry and TF (default base_link)
+  publish_tf: false                   # publish TF tf_parent_frame -> base_link; only one filter should (default: mbcf true, others false)
+  tf_parent_frame: map              # parent frame of the published TF (default map)
+  status_period_s: 1.0              # [s] period of EstimatorStatus and diagnostics (default 1.0)

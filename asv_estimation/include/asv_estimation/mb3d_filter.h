@@ -1,0 +1,91 @@
+// Model-based 3-D EKF (paper Section 2.2): Fossen's model (Eq. 1-4) as the prediction, GPS
+// (antenna lever arm), compass and gyroscope (omega = nu_2 + b_g) as updates. Accelerometers are
+// not used, as in the paper.
+//
+// State x (15) = [eta (6), nu (6), b_g (3)]:
+//   eta = [north, east, down [m] (NED), roll phi, pitch theta, yaw psi [rad] (ZYX)],
+//   nu  = [u, v, w [m/s], p, q, r [rad/s]] in the body frame (FRD) at the CoG,
+//   b_g = gyroscope bias [rad/s].
+// Restoring force: the paper's G_z acts on eta_z measured from the equilibrium, so the model
+// uses g_z = G_z (down - equilibrium_down_m); equilibrium_down_m is the CoG's down coordinate at
+// rest in the world frame (configuration, 0 when the world origin sits at the resting CoG depth).
+// Discretization x_{k+1} = x_k + dt xdot_k with the fixed step model.integration_dt_s; a shorter
+// last step reaches a measurement stamp exactly. F = I + dt d(xdot)/dx (analytic).
+#pragma once
+
+#include "asv_estimation/boat_model.h"
+#include "asv_estimation/estimator.h"
+
+#include <Eigen/Core>
+
+namespace asv_estimation {
+
+class Mb3dFilter : public Estimator {
+ public:
+  static constexpr int kDim = 15;
+  using StateVector = Eigen::Matrix<double, kDim, 1>;
+  using Covariance = Eigen::Matrix<double, kDim, kDim>;
+  static constexpr int kPos = 0, kEuler = 3, kLinVel = 6, kAngVel = 9, kBias = 12;
+
+  explicit Mb3dFilter(const Mb3dParams& params);
+
+  const char* name() const override { return "mb3d"; }
+  bool initialized() const override { return initialized_; }
+  NavState state() const override;
+
+  void processImu(const ImuSample& imu) override;
+  void processGps(const GpsSample& gps) override;
+  void processCompass(const CompassSample& compass) override;
+  void processThrust(const ThrustSample& thrust) override;
+
+  void initialize(double stamp, const StateVector& x, const Covariance& p);
+  const StateVector& x() const { return x_; }
+  const Covariance& covariance() const { return covariance_; }
+  double time() const { return time_; }
+  /// Advances the state to `stamp` with the held thrust (used before each update).
+  void predictTo(double stamp);
+
+  // The model, exposed for the Jacobian tests.
+  static StateVector derivative(const StateVector& x, const Vector6d& tau,
+                                const BoatModelParams& model);
+  static Covariance derivativeJacobian(const StateVector& x, const BoatModelParams& model);
+  static Eigen::Vector3d predictGps(const StateVector& x, const Eigen::Vector3d& lever_frd);
+  static Eigen::Matrix<double, 3, kDim> gpsJacobian(const StateVector& x,
+                                                    const Eigen::Vector3d& lever_frd);
+  static Eigen::Vector3d predictGyro(const StateVector& x);
+  static Eigen::Matrix<double, 3, kDim> gyroJacobian();
+  static Eigen::Matrix<double, 1, kDim> headingJacobian();
+
+ protected:
+  int expectedThrusterCount() const override {
+    return static_cast<int>(params_.model.thrusters.size());
+  }
+  double maxThrust() const override { return params_.model.max_thrust_n; }
+  void reset() override;
+
+ private:
+  void step(double dt);
+  void tryInitialize(double stamp);
+  template <int N>
+  void applyUpdate(const Eigen::Matrix<double, N, 1>& innovation,
+                   const Eigen::Matrix<double, N, kDim>& h, const Eigen::Matrix<double, N, N>& r);
+
+  Mb3dParams params_;
+  ThrustInput thrust_;
+  bool initialized_ = false;
+  double time_ = 0.0;
+  StateVector x_ = StateVector::Zero();
+  Covariance covariance_ = Covariance::Identity();
+  bool have_gps_ = false, have_compass_ = false, have_imu_ = false;
+  GpsSample init_gps_;
+  CompassSample init_compass_;
+  ImuSample last_imu_;
+};
+
+/// d(R(Theta) v)/dTheta for ZYX Euler angles: columns are d/droll, d/dpitch, d/dyaw.
+Eigen::Matrix3d rotatedVectorEulerJacobian(double roll, double pitch, double yaw,
+                                           const Eigen::Vector3d& v);
+/// d(T(Theta) w)/dTheta (the yaw column is zero).
+Eigen::Matrix3d eulerRateEulerJacobian(double roll, double pitch, const Eigen::Vector3d& w);
+
+}  // namespace asv_estimation

@@ -1,0 +1,99 @@
+// Complementary attitude filter + reduced model-based EKF (paper Section 2.3).
+//
+// Attitude: Mahony's passive complementary filter on q_hat = R_ned_frd and gyro bias b_hat:
+//   omega_c = -vex(sum_i k_i/2 (v_i v_hat_i^T - v_hat_i v_i^T)),  v_hat_i = R_hat^T v0_i
+//   q_hat_dot = 1/2 q_hat (x) (omega - b_hat + k_P omega_c),   b_hat_dot = -k_I omega_c
+// with two directions: gravity (v0 = down) from the accelerometer after removing the
+// acceleration the model predicts from the thrust and its velocity state, and north (v0 = (1,0,0))
+// from the 1-D compass (the measured heading combined with the current roll and pitch). Each
+// correction is applied when its sensor sample arrives, held over its own sample interval.
+//
+// Translation: EKF on y (6) = [p (NED) [m], nu_1 = (u, v, w) (FRD) [m/s]] with the translational
+// part of Fossen's model (Eq. 2) driven by the CF attitude and rate:
+//   p_dot = R_hat nu_1,  m nu_1_dot = tau_1 - m omega x nu_1 - D_1 nu_1 - (0, 0, G_z (down - eq)).
+// GPS (with lever arm) updates it. Yaw rate comes from the gyro through the CF.
+#pragma once
+
+#include "asv_estimation/boat_model.h"
+#include "asv_estimation/estimator.h"
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace asv_estimation {
+
+class MbcfFilter : public Estimator {
+ public:
+  static constexpr int kDim = 6;
+  using StateVector = Eigen::Matrix<double, kDim, 1>;
+  using Covariance = Eigen::Matrix<double, kDim, kDim>;
+
+  explicit MbcfFilter(const MbcfParams& params);
+
+  const char* name() const override { return "mbcf"; }
+  bool initialized() const override { return initialized_; }
+  NavState state() const override;
+
+  void processImu(const ImuSample& imu) override;
+  void processGps(const GpsSample& gps) override;
+  void processCompass(const CompassSample& compass) override;
+  void processThrust(const ThrustSample& thrust) override;
+
+  void initialize(double stamp, const Eigen::Quaterniond& attitude,
+                  const Eigen::Vector3d& gyro_bias, const StateVector& y, const Covariance& p);
+  const Eigen::Quaterniond& attitude() const { return attitude_; }
+  const Eigen::Vector3d& gyroBias() const { return gyro_bias_; }
+  const StateVector& y() const { return y_; }
+  const Covariance& covariance() const { return covariance_; }
+  void predictTo(double stamp);
+
+  // Model pieces exposed for tests.
+  static StateVector derivative(const StateVector& y, const Eigen::Matrix3d& r_ned_frd,
+                                const Eigen::Vector3d& omega_frd, const Eigen::Vector3d& force_frd,
+                                const BoatModelParams& model);
+  static Covariance derivativeJacobian(const Eigen::Matrix3d& r_ned_frd,
+                                       const Eigen::Vector3d& omega_frd,
+                                       const BoatModelParams& model);
+  static Eigen::Vector3d predictGps(const StateVector& y, const Eigen::Matrix3d& r_ned_frd,
+                                    const Eigen::Vector3d& lever_frd);
+  static Eigen::Matrix<double, 3, kDim> gpsJacobian();
+  /// Mahony correction omega_c for measured directions v and estimates v_hat (body frame).
+  static Eigen::Vector3d correction(const Eigen::Vector3d& v, const Eigen::Vector3d& v_hat,
+                                    double weight);
+  /// Specific force [m/s^2] (FRD) the model predicts, without gravity: (tau_1 - D_1 nu_1 - g_z)/m.
+  static Eigen::Vector3d modelAcceleration(const StateVector& y, const Eigen::Vector3d& force_frd,
+                                           const BoatModelParams& model);
+
+ protected:
+  int expectedThrusterCount() const override {
+    return static_cast<int>(params_.model.thrusters.size());
+  }
+  double maxThrust() const override { return params_.model.max_thrust_n; }
+  void reset() override;
+
+ private:
+  void step(double dt);
+  void applyCorrection(const Eigen::Vector3d& omega_c, double hold_s);
+  void tryInitialize(double stamp);
+
+  static constexpr int kMaxConsecutiveCompassGated = 10;
+  int consecutive_compass_gated_ = 0;
+  MbcfParams params_;
+  ThrustInput thrust_;
+  bool initialized_ = false;
+  double time_ = 0.0;
+  Eigen::Quaterniond attitude_ = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d gyro_bias_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d omega_ = Eigen::Vector3d::Zero();  // bias-corrected rate [rad/s]
+  StateVector y_ = StateVector::Zero();
+  Covariance covariance_ = Covariance::Identity();
+  double last_imu_stamp_ = 0.0;
+  double last_compass_stamp_ = 0.0;
+  bool have_compass_stamp_ = false;
+  bool have_gps_ = false, have_compass_ = false, have_imu_ = false;
+  GpsSample init_gps_;
+  CompassSample init_compass_;
+  ImuSample last_imu_;
+};
+
+}  // namespace asv_estimation

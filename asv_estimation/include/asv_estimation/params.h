@@ -1,0 +1,129 @@
+// Parameters of the estimator cores and their loading through asv_common::StrictConfig.
+// The shipped config/*.yaml files hold every key with its unit and default.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+namespace asv_common {
+class StrictConfig;
+}
+
+namespace asv_estimation {
+
+/// Reorder buffer and sanity limits shared by the three filters.
+struct FrontendParams {
+  double reorder_buffer_s = 0.05;          // [s] measurements are held this long to sort them
+  double max_time_jump_s = 2.0;            // [s] a larger forward gap resets the filter
+  double max_specific_force_mps2 = 196.1;  // [m/s^2] |accel| above this (20 g) is absurd
+  double max_angular_rate_radps = 20.0;    // [rad/s] |gyro| above this is absurd
+  double gps_gate_chi2 = 16.27;            // [-] chi^2(3) at 99.9 %
+  double gps_min_variance_m2 = 0.01;       // [m^2] floor on the reported GPS variance
+  double compass_gate_chi2 = 10.83;        // [-] chi^2(1) at 99.9 %
+  double compass_default_std_rad = 0.05;   // [rad] used when the message gives no variance
+  Eigen::Vector3d gps_lever_arm_frd = Eigen::Vector3d::Zero();  // [m] antenna from CoG, FRD
+};
+
+/// IMU-centric filter.
+struct IcParams {
+  FrontendParams frontend;
+  double gravity_mps2 = 9.81;            // [m/s^2]
+  double gyro_noise_density = 2e-3;      // [rad/s/sqrt(Hz)]
+  double accel_noise_density = 2e-2;     // [m/s^2/sqrt(Hz)]
+  double gyro_bias_random_walk = 2e-5;   // [rad/s^2/sqrt(Hz)]
+  double accel_bias_random_walk = 2e-4;  // [m/s^3/sqrt(Hz)]
+  double initial_position_std_m = 2.0;
+  double initial_velocity_std_mps = 0.5;
+  double initial_roll_pitch_std_rad = 0.05;
+  double initial_yaw_std_rad = 0.1;
+  double initial_gyro_bias_std_radps = 0.01;
+  double initial_accel_bias_std_mps2 = 0.1;
+};
+
+struct ThrusterGeometry {
+  std::string name;
+  Eigen::Vector3d position_frd = Eigen::Vector3d::Zero();    // [m] from the CoG
+  Eigen::Vector3d direction_frd = Eigen::Vector3d::UnitX();  // unit, positive thrust
+};
+
+/// Default thruster geometry of docs/conventions.md (two thrusters 1.1 m aft, 0.5 m port/stbd).
+std::vector<ThrusterGeometry> defaultThrusters();
+
+/// Fossen model of Eq. 1-4 (Table 1 defaults) and its discretization.
+struct BoatModelParams {
+  double mass_kg = 155.0;
+  Eigen::Vector3d inertia_kgm2 = Eigen::Vector3d(5.0, 2.0, 190.0);  // I_phi, I_theta, I_psi
+  // D_x, D_y, D_z [kg/s], D_phi, D_theta, D_psi [kg m^2/s]
+  Eigen::Matrix<double, 6, 1> damping =
+      (Eigen::Matrix<double, 6, 1>() << 80.0, 1000.0, 900.0, 0.5, 0.5, 200.0).finished();
+  double restoring_z = 600.0;         // G_z [kg/s^2] on (down - equilibrium_down)
+  double restoring_roll = 70.0;       // G_phi [kg m^2/s^2]
+  double restoring_pitch = 70.0;      // G_theta [kg m^2/s^2]
+  double equilibrium_down_m = 0.0;    // [m] down coordinate of the CoG at rest in the world frame
+  double integration_dt_s = 0.01;     // [s] fixed Euler step
+  double force_noise_density = 20.0;  // [N/sqrt(Hz)] unmodelled force tau_e
+  double torque_noise_density = 3.0;  // [N m/sqrt(Hz)] unmodelled torque tau_e
+  double max_thrust_n = 500.0;        // [N] larger commands are absurd
+  double command_timeout_s = 1.0;     // [s] thrust falls to zero without fresh commands
+  std::vector<ThrusterGeometry> thrusters = defaultThrusters();
+};
+
+/// Model-based 3-D filter.
+struct Mb3dParams {
+  FrontendParams frontend;
+  BoatModelParams model;
+  double gyro_measurement_std_radps = 0.02;  // [rad/s] per sample
+  double gyro_bias_random_walk = 2e-5;       // [rad/s^2/sqrt(Hz)]
+  double initial_position_std_m = 2.0;
+  double initial_velocity_std_mps = 0.5;
+  double initial_angular_rate_std_radps = 0.1;
+  double initial_roll_pitch_std_rad = 0.05;
+  double initial_yaw_std_rad = 0.1;
+  double initial_gyro_bias_std_radps = 0.01;
+};
+
+/// Complementary attitude filter + reduced model-based EKF.
+struct MbcfParams {
+  FrontendParams frontend;
+  BoatModelParams model;
+  double gravity_mps2 = 9.81;
+  double k_p = 1.0;                           // [1/s] proportional gain
+  double k_i = 0.05;                          // [1/s^2] integral (bias) gain
+  double k_accel = 1.0;                       // [-] weight of the gravity direction
+  double k_compass = 1.0;                     // [-] weight of the north direction
+  bool compensate_model_acceleration = true;  // remove the model's acceleration from the accel
+  double max_accel_deviation_mps2 = 3.0;      // [m/s^2] gravity term skipped beyond this residual
+  double max_correction_interval_s = 0.5;     // [s] cap of the hold time of one correction
+  double reported_attitude_std_rad = 0.02;    // [rad] attitude accuracy put in the odometry
+  double reported_angular_rate_std_radps = 0.02;  // [rad/s] rate accuracy put in the odometry
+  double initial_position_std_m = 2.0;
+  double initial_velocity_std_mps = 0.5;
+};
+
+/// World frame and output settings of the ROS wrappers (kept ROS-free so that the headless
+/// runner and the tests read the same file).
+struct OutputParams {
+  std::string world_frame_type = "local_enu";  // local_enu | lv95 | utm
+  double datum_latitude_deg = 47.32023;        // [deg] WGS84
+  double datum_longitude_deg = 8.553017;       // [deg] WGS84
+  double datum_height_m = 406.0;               // [m] ellipsoidal
+  double magnetic_declination_rad = 0.0;       // [rad] east-positive, for magnetic headings
+  std::string world_frame_id = "map";
+  std::string base_frame_id = "base_link";
+  bool publish_tf = false;
+  std::string tf_parent_frame = "map";
+  double status_period_s = 1.0;  // [s] EstimatorStatus and diagnostics period
+};
+
+// Loaders read every key of their section and record errors in `config`; the caller calls
+// config.finish() after reading its own keys so that one attempt names every problem.
+FrontendParams loadFrontendParams(asv_common::StrictConfig& config);
+BoatModelParams loadBoatModelParams(asv_common::StrictConfig& config);
+IcParams loadIcParams(asv_common::StrictConfig& config);
+Mb3dParams loadMb3dParams(asv_common::StrictConfig& config);
+MbcfParams loadMbcfParams(asv_common::StrictConfig& config);
+OutputParams loadOutputParams(asv_common::StrictConfig& config);
+
+}  // namespace asv_estimation

@@ -1,0 +1,163 @@
+#include "asv_estimation/estimator.h"
+
+#include <Eigen/Cholesky>
+
+#include <cmath>
+#include <limits>
+
+namespace asv_estimation {
+
+const char* sensorName(Sensor sensor) {
+  switch (sensor) {
+    case Sensor::kImu:
+      return "imu";
+    case Sensor::kGps:
+      return "gps";
+    case Sensor::kCompass:
+      return "compass";
+    case Sensor::kThrusters:
+      return "thrusters";
+  }
+  return "unknown";
+}
+
+bool isFinite(const Eigen::MatrixXd& m) {
+  return m.allFinite();
+}
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+}
+
+Estimator::Estimator(const FrontendParams& frontend)
+    : frontend_(frontend), newest_stamp_(kNaN), released_until_(kNaN) {
+  last_stamp_.fill(kNaN);
+}
+
+bool Estimator::admit(Sensor sensor, double stamp, bool valid) {
+  SensorCounters& c = mutableCounters(sensor);
+  if (!valid || !std::isfinite(stamp)) {
+    ++c.rejected_invalid;
+    return false;
+  }
+  if (std::isfinite(newest_stamp_) && stamp > newest_stamp_ + frontend_.max_time_jump_s) {
+    // A gap this long cannot be bridged by prediction (the model would be integrated blind for
+    // longer than it is trustworthy): finish what is queued, then start over at the next fix.
+    release(std::numeric_limits<double>::infinity());
+    reset();
+    ++resets_;
+    last_stamp_.fill(kNaN);
+    newest_stamp_ = kNaN;
+    released_until_ = kNaN;
+  }
+  const std::size_t index = static_cast<std::size_t>(sensor);
+  if (std::isfinite(released_until_) && stamp < released_until_) {
+    ++c.rejected_out_of_order;  // older than the reorder buffer
+    return false;
+  }
+  if (stamp == last_stamp_[index]) {
+    ++c.rejected_out_of_order;  // duplicate
+    return false;
+  }
+  // A stamp older than the last one of the same sensor but still inside the buffer is a
+  // reordering the buffer exists for; an exact duplicate in the buffer is caught here.
+  for (const auto& entry : buffer_) {
+    if (std::get<0>(entry.first) == stamp && entry.second.sensor == sensor) {
+      ++c.rejected_out_of_order;
+      return false;
+    }
+  }
+  if (!std::isfinite(last_stamp_[index]) || stamp > last_stamp_[index]) last_stamp_[index] = stamp;
+  return true;
+}
+
+void Estimator::enqueue(double stamp, Pending&& pending) {
+  const std::size_t sensor_rank = static_cast<std::size_t>(pending.sensor);
+  buffer_.emplace(std::make_tuple(stamp, sensor_rank, sequence_++), std::move(pending));
+  if (!std::isfinite(newest_stamp_) || stamp > newest_stamp_) newest_stamp_ = stamp;
+  release(newest_stamp_ - frontend_.reorder_buffer_s);
+}
+
+void Estimator::release(double up_to_stamp) {
+  while (!buffer_.empty() && std::get<0>(buffer_.begin()->first) <= up_to_stamp) {
+    const Pending pending = std::move(buffer_.begin()->second);
+    released_until_ = std::get<0>(buffer_.begin()->first);
+    buffer_.erase(buffer_.begin());
+    dispatch(pending);
+  }
+}
+
+void Estimator::flush() {
+  release(std::numeric_limits<double>::infinity());
+}
+
+void Estimator::dispatch(const Pending& pending) {
+  switch (pending.sensor) {
+    case Sensor::kImu:
+      processImu(pending.imu);
+      break;
+    case Sensor::kGps:
+      processGps(pending.gps);
+      break;
+    case Sensor::kCompass:
+      processCompass(pending.compass);
+      break;
+    case Sensor::kThrusters:
+      processThrust(pending.thrust);
+      break;
+  }
+}
+
+bool Estimator::addImu(const ImuSample& imu) {
+  const bool valid = imu.angular_velocity_frd.allFinite() && imu.specific_force_frd.allFinite() &&
+                     imu.specific_force_frd.norm() <= frontend_.max_specific_force_mps2 &&
+                     imu.angular_velocity_frd.norm() <= frontend_.max_angular_rate_radps;
+  if (!admit(Sensor::kImu, imu.stamp, valid)) return false;
+  Pending p;
+  p.sensor = Sensor::kImu;
+  p.imu = imu;
+  enqueue(imu.stamp, std::move(p));
+  return true;
+}
+
+bool Estimator::addGps(const GpsSample& gps) {
+  bool valid =
+      gps.has_fix && gps.antenna_position_ned.allFinite() && gps.covariance_ned.allFinite();
+  if (valid) {
+    const Eigen::Matrix3d sym = 0.5 * (gps.covariance_ned + gps.covariance_ned.transpose());
+    valid = (sym - gps.covariance_ned).cwiseAbs().maxCoeff() <= 1e-9 * (1.0 + sym.norm()) &&
+            sym.diagonal().minCoeff() > 0.0 && sym.llt().info() == Eigen::Success;
+  }
+  if (!admit(Sensor::kGps, gps.stamp, valid)) return false;
+  Pending p;
+  p.sensor = Sensor::kGps;
+  p.gps = gps;
+  enqueue(gps.stamp, std::move(p));
+  return true;
+}
+
+bool Estimator::addCompass(const CompassSample& compass) {
+  const bool valid = std::isfinite(compass.heading) && std::isfinite(compass.variance) &&
+                     std::abs(compass.heading) <= 2.0 * M_PI;
+  if (!admit(Sensor::kCompass, compass.stamp, valid)) return false;
+  Pending p;
+  p.sensor = Sensor::kCompass;
+  p.compass = compass;
+  enqueue(compass.stamp, std::move(p));
+  return true;
+}
+
+bool Estimator::addThrust(const ThrustSample& thrust) {
+  const int expected = expectedThrusterCount();
+  if (expected < 0) return true;  // this filter does not use the thrusters
+  bool valid = thrust.thrust.size() == static_cast<std::size_t>(expected);
+  for (double t : thrust.thrust) valid = valid && std::isfinite(t) && std::abs(t) <= maxThrust();
+  if (!admit(Sensor::kThrusters, thrust.stamp, valid)) return false;
+  Pending p;
+  p.sensor = Sensor::kThrusters;
+  p.thrust = thrust;
+  enqueue(thrust.stamp, std::move(p));
+  return true;
+}
+
+}  // namespace asv_estimation

@@ -1,0 +1,244 @@
+#include "asv_estimation/mbcf_filter.h"
+
+#include "asv_estimation/so3.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace asv_estimation {
+
+namespace {
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+}  // namespace
+
+MbcfFilter::MbcfFilter(const MbcfParams& params)
+    : Estimator(params.frontend), params_(params), thrust_(params.model.command_timeout_s) {}
+
+void MbcfFilter::reset() {
+  initialized_ = false;
+  have_gps_ = have_compass_ = have_imu_ = have_compass_stamp_ = false;
+  thrust_.clear();
+}
+
+void MbcfFilter::initialize(double stamp, const Eigen::Quaterniond& attitude,
+                            const Vector3d& gyro_bias, const StateVector& y, const Covariance& p) {
+  time_ = stamp;
+  last_imu_stamp_ = stamp;
+  attitude_ = attitude.normalized();
+  gyro_bias_ = gyro_bias;
+  y_ = y;
+  covariance_ = p;
+  initialized_ = true;
+}
+
+MbcfFilter::StateVector MbcfFilter::derivative(const StateVector& y, const Matrix3d& r,
+                                               const Vector3d& omega, const Vector3d& force,
+                                               const BoatModelParams& m) {
+  StateVector ydot;
+  const Vector3d v = y.tail<3>();
+  ydot.head<3>() = r * v;
+  const Vector3d restoring(0.0, 0.0, m.restoring_z * (y(2) - m.equilibrium_down_m));
+  ydot.tail<3>() =
+      (force - m.mass_kg * omega.cross(v) - m.damping.head<3>().cwiseProduct(v) - restoring) /
+      m.mass_kg;
+  return ydot;
+}
+
+MbcfFilter::Covariance MbcfFilter::derivativeJacobian(const Matrix3d& r, const Vector3d& omega,
+                                                      const BoatModelParams& m) {
+  Covariance a = Covariance::Zero();
+  a.block<3, 3>(0, 3) = r;
+  a(5, 2) = -m.restoring_z / m.mass_kg;
+  a.block<3, 3>(3, 3) = -skew(omega) - Matrix3d(m.damping.head<3>().asDiagonal()) / m.mass_kg;
+  return a;
+}
+
+Vector3d MbcfFilter::predictGps(const StateVector& y, const Matrix3d& r, const Vector3d& lever) {
+  return y.head<3>() + r * lever;
+}
+
+Eigen::Matrix<double, 3, MbcfFilter::kDim> MbcfFilter::gpsJacobian() {
+  Eigen::Matrix<double, 3, kDim> h = Eigen::Matrix<double, 3, kDim>::Zero();
+  h.block<3, 3>(0, 0).setIdentity();
+  return h;
+}
+
+Vector3d MbcfFilter::correction(const Vector3d& v, const Vector3d& v_hat, double weight) {
+  const Matrix3d m = 0.5 * weight * (v * v_hat.transpose() - v_hat * v.transpose());
+  return -vex(m);
+}
+
+Vector3d MbcfFilter::modelAcceleration(const StateVector& y, const Vector3d& force,
+                                       const BoatModelParams& m) {
+  // The accelerometer senses every non-gravitational force: thrust, damping and the part of
+  // buoyancy that is not balancing gravity (the restoring force G_z eta_z).
+  const Vector3d restoring(0.0, 0.0, m.restoring_z * (y(2) - m.equilibrium_down_m));
+  return (force - m.damping.head<3>().cwiseProduct(y.tail<3>()) - restoring) / m.mass_kg;
+}
+
+void MbcfFilter::step(double dt) {
+  const BoatModelParams& m = params_.model;
+  const Matrix3d r = attitude_.toRotationMatrix();
+  const Vector3d force = thrust_.at(time_).head<3>();
+  const Covariance f = Covariance::Identity() + dt * derivativeJacobian(r, omega_, m);
+  y_ += dt * derivative(y_, r, omega_, force, m);
+  covariance_ = f * covariance_ * f.transpose();
+  covariance_.diagonal().tail<3>().array() +=
+      m.force_noise_density * m.force_noise_density * dt / (m.mass_kg * m.mass_kg);
+  covariance_ = 0.5 * (covariance_ + covariance_.transpose());
+  time_ += dt;
+}
+
+void MbcfFilter::predictTo(double stamp) {
+  const double dt_fixed = params_.model.integration_dt_s;
+  while (stamp - time_ > 1e-9) step(std::min(dt_fixed, stamp - time_));
+  time_ = std::max(time_, stamp);
+}
+
+void MbcfFilter::applyCorrection(const Vector3d& omega_c, double hold_s) {
+  attitude_ = (attitude_ * quatExp(params_.k_p * omega_c * hold_s)).normalized();
+  gyro_bias_ -= params_.k_i * omega_c * hold_s;
+}
+
+void MbcfFilter::tryInitialize(double stamp) {
+  if (!have_gps_ || !have_compass_) return;
+  double roll = 0.0, pitch = 0.0;
+  if (have_imu_) {
+    const Vector3d f = last_imu_.specific_force_frd;
+    roll = std::atan2(-f.y(), -f.z());
+    pitch = std::atan2(f.x(), std::hypot(f.y(), f.z()));
+  }
+  const Matrix3d r = rotationFromEuler(roll, pitch, init_compass_.heading);
+  StateVector y = StateVector::Zero();
+  y.head<3>() = init_gps_.antenna_position_ned - r * frontend_.gps_lever_arm_frd;
+  Covariance p = Covariance::Zero();
+  p.diagonal().head<3>().setConstant(params_.initial_position_std_m *
+                                     params_.initial_position_std_m);
+  p.diagonal().tail<3>().setConstant(params_.initial_velocity_std_mps *
+                                     params_.initial_velocity_std_mps);
+  initialize(stamp, Eigen::Quaterniond(r), Vector3d::Zero(), y, p);
+}
+
+void MbcfFilter::processImu(const ImuSample& imu) {
+  ++mutableCounters(Sensor::kImu).accepted;
+  last_imu_ = imu;
+  have_imu_ = true;
+  if (!initialized_) return;
+  // The EKF moves with the attitude and rate that held over the interval, then the CF integrates.
+  predictTo(imu.stamp);
+  const double dt = imu.stamp - last_imu_stamp_;
+  last_imu_stamp_ = imu.stamp;
+  omega_ = imu.angular_velocity_frd - gyro_bias_;
+  Vector3d omega_c = Vector3d::Zero();
+  const Vector3d model_accel =
+      params_.compensate_model_acceleration
+          ? modelAcceleration(y_, thrust_.at(imu.stamp).head<3>(), params_.model)
+          : Vector3d::Zero();
+  const Vector3d gravity_frd = model_accel - imu.specific_force_frd;  // = R^T (0, 0, g)
+  if (std::abs(gravity_frd.norm() - params_.gravity_mps2) <= params_.max_accel_deviation_mps2) {
+    const Vector3d v_hat = attitude_.conjugate() * Vector3d::UnitZ();
+    omega_c = correction(gravity_frd.normalized(), v_hat, params_.k_accel);
+  }
+  const double hold = std::min(std::max(dt, 0.0), params_.max_correction_interval_s);
+  attitude_ = (attitude_ * quatExp(omega_ * hold)).normalized();
+  applyCorrection(omega_c, hold);
+}
+
+void MbcfFilter::processCompass(const CompassSample& compass) {
+  const double variance = compass.variance > 0.0 ? compass.variance
+                                                 : frontend_.compass_default_std_rad *
+                                                       frontend_.compass_default_std_rad;
+  if (!initialized_) {
+    ++mutableCounters(Sensor::kCompass).accepted;
+    init_compass_ = compass;
+    have_compass_ = true;
+    tryInitialize(compass.stamp);
+    last_compass_stamp_ = compass.stamp;
+    have_compass_stamp_ = true;
+    return;
+  }
+  predictTo(compass.stamp);
+  const Matrix3d r = attitude_.toRotationMatrix();
+  const Vector3d euler = eulerFromRotation(r);
+  const double residual = wrapAngle(compass.heading - euler.z());
+  // The CF has no covariance: the gate uses the compass noise plus the reported attitude accuracy.
+  // A run of gated headings means the CF itself is off (e.g. after a compass outage): it is then
+  // accepted again so that the filter re-converges instead of locking the compass out for good.
+  SensorCounters& counters = mutableCounters(Sensor::kCompass);
+  const double s = variance + params_.reported_attitude_std_rad * params_.reported_attitude_std_rad;
+  counters.last_innovation.assign(1, residual);
+  counters.last_nis = residual * residual / s;
+  const bool passes_gate = counters.last_nis <= frontend_.compass_gate_chi2;
+  if (passes_gate) consecutive_compass_gated_ = 0;
+  if (!passes_gate && consecutive_compass_gated_ < kMaxConsecutiveCompassGated) {
+    ++counters.rejected_gate;
+    ++consecutive_compass_gated_;
+    return;
+  }
+  ++counters.accepted;  // within the gate, or re-acquiring until a heading passes it again
+  // The compass gives only the heading: the measured north direction shares the current roll
+  // and pitch, so the correction acts about the world vertical only.
+  const Matrix3d r_measured = rotationFromEuler(euler.x(), euler.y(), compass.heading);
+  const Vector3d v = r_measured.transpose() * Vector3d::UnitX();
+  const Vector3d v_hat = r.transpose() * Vector3d::UnitX();
+  const double hold = have_compass_stamp_ ? std::min(compass.stamp - last_compass_stamp_,
+                                                     params_.max_correction_interval_s)
+                                          : params_.max_correction_interval_s;
+  last_compass_stamp_ = compass.stamp;
+  have_compass_stamp_ = true;
+  applyCorrection(correction(v, v_hat, params_.k_compass), std::max(hold, 0.0));
+}
+
+void MbcfFilter::processGps(const GpsSample& gps) {
+  if (!initialized_) {
+    ++mutableCounters(Sensor::kGps).accepted;
+    init_gps_ = gps;
+    have_gps_ = true;
+    tryInitialize(gps.stamp);
+    return;
+  }
+  predictTo(gps.stamp);
+  const Matrix3d r_att = attitude_.toRotationMatrix();
+  const Vector3d innovation =
+      gps.antenna_position_ned - predictGps(y_, r_att, frontend_.gps_lever_arm_frd);
+  Eigen::Matrix3d r = 0.5 * (gps.covariance_ned + gps.covariance_ned.transpose());
+  r.diagonal() = r.diagonal().cwiseMax(frontend_.gps_min_variance_m2);
+  const Eigen::Matrix<double, 3, kDim> h = gpsJacobian();
+  const Eigen::Matrix3d s = h * covariance_ * h.transpose() + r;
+  if (!gateAndRecord<3>(Sensor::kGps, innovation, s, frontend_.gps_gate_chi2)) return;
+  const Eigen::Matrix<double, kDim, 3> pht = covariance_ * h.transpose();
+  const Eigen::Matrix<double, kDim, 3> k = pht * s.inverse();
+  y_ += k * innovation;
+  // Joseph form expanded into rank-3 terms (see IcFilter::applyUpdate).
+  covariance_ += -k * pht.transpose() - pht * k.transpose() + (k * s) * k.transpose();
+  covariance_ = 0.5 * (covariance_ + covariance_.transpose());
+}
+
+void MbcfFilter::processThrust(const ThrustSample& thrust) {
+  ++mutableCounters(Sensor::kThrusters).accepted;
+  if (initialized_) predictTo(thrust.stamp);
+  thrust_.set(thrust.stamp, thrusterWrench(params_.model.thrusters, thrust.thrust));
+}
+
+NavState MbcfFilter::state() const {
+  NavState s;
+  s.stamp = time_;
+  s.position_ned = y_.head<3>();
+  s.orientation_ned_frd = attitude_;
+  s.velocity_frd = y_.tail<3>();
+  s.angular_velocity_frd = omega_;
+  s.gyro_bias_frd = gyro_bias_;
+  s.pose_covariance.setZero();
+  s.pose_covariance.block<3, 3>(0, 0) = covariance_.block<3, 3>(0, 0);
+  // The CF carries no covariance; the configured attitude accuracy is reported instead.
+  s.pose_covariance.diagonal().tail<3>().setConstant(params_.reported_attitude_std_rad *
+                                                     params_.reported_attitude_std_rad);
+  s.twist_covariance.setZero();
+  s.twist_covariance.block<3, 3>(0, 0) = covariance_.block<3, 3>(3, 3);
+  s.twist_covariance.diagonal().tail<3>().setConstant(params_.reported_angular_rate_std_radps *
+                                                      params_.reported_angular_rate_std_radps);
+  return s;
+}
+
+}  // namespace asv_estimation

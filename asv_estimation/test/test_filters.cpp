@@ -1,0 +1,176 @@
+// Each filter tracks a synthetic trajectory with known truth; P stays symmetric positive definite
+// over thousands of noisy steps.
+#include "asv_estimation/ic_filter.h"
+#include "asv_estimation/mb3d_filter.h"
+#include "asv_estimation/mbcf_filter.h"
+#include "scenario.h"
+
+#include <gtest/gtest.h>
+
+namespace asv_estimation {
+namespace {
+
+using test::RunStats;
+using test::Scenario;
+using test::SensorSimulator;
+
+void print(const char* name, const RunStats& st) {
+  std::printf(
+      "[%s] samples %d: position RMS %.3f m (raw GPS %.3f m), velocity RMS %.3f m/s, tilt RMS "
+      "%.2f deg, yaw RMS %.2f deg, position NEES %.2f, covariance failures %d\n",
+      name, st.samples, st.position_rms, st.gps_rms, st.velocity_rms, st.tilt_rms * 180.0 / M_PI,
+      st.yaw_rms * 180.0 / M_PI, st.position_nees, st.covariance_failures);
+}
+
+constexpr double kDeg = M_PI / 180.0;
+
+// Bounds: the filters must beat the raw GPS (0.5 m horizontal / 1 m vertical noise, ~1.2 m RMS
+// 3-D) in position, know the velocity to a fraction of the 1 m/s speed, keep the tilt well under
+// the 5 deg rocking amplitude and the yaw near the 0.02 rad compass noise. The values measured
+// are printed; the bounds leave about a factor 2 of margin over them.
+
+TEST(IcFilter, TracksConstantTurnWithRocking) {
+  SensorSimulator sim;
+  const Scenario sc = test::constantTurnScenario(60.0, &sim);
+  IcParams params;
+  params.frontend.gps_lever_arm_frd = sim.lever_frd;
+  IcFilter filter(params);
+  const RunStats st =
+      test::run(&filter, sc, 20.0, [](const IcFilter& f) { return f.covariance(); });
+  print("ic", st);
+  EXPECT_GT(st.samples, 3900);
+  EXPECT_EQ(st.covariance_failures, 0);
+  EXPECT_LT(st.position_rms, 0.5 * st.gps_rms);
+  // IC velocity rests on the GPS (the IMU only interpolates): with 0.5 m GPS noise the filter's
+  // own velocity standard deviation is ~0.12 m/s per horizontal axis (measured 0.18 m/s 3-D RMS).
+  EXPECT_LT(st.velocity_rms, 0.3);
+  EXPECT_LT(st.tilt_rms, 1.0 * kDeg);
+  EXPECT_LT(st.yaw_rms, 1.5 * kDeg);
+  // Consistency: the mean position NEES of a 3-dof error is 3 for a consistent filter.
+  EXPECT_GT(st.position_nees, 1.0);
+  EXPECT_LT(st.position_nees, 6.0);
+  // The z gyro bias is observable through the compass, x and y through gravity.
+  EXPECT_LT((filter.nominal().gyro_bias - sim.gyro_bias).norm(), 0.004);
+}
+
+TEST(Mb3dFilter, TracksFossenTruthWithWaves) {
+  SensorSimulator sim;
+  const Scenario sc = test::fossenScenario(60.0, &sim);
+  Mb3dParams params;
+  params.frontend.gps_lever_arm_frd = sim.lever_frd;
+  Mb3dFilter filter(params);
+  const RunStats st =
+      test::run(&filter, sc, 20.0, [](const Mb3dFilter& f) { return f.covariance(); });
+  print("mb3d", st);
+  EXPECT_GT(st.samples, 3900);
+  EXPECT_EQ(st.covariance_failures, 0);
+  EXPECT_LT(st.position_rms, 0.5 * st.gps_rms);
+  EXPECT_LT(st.velocity_rms, 0.1);
+  // No gravity reference (accelerometers unused, as in the paper): roll and pitch follow from
+  // the gyro and the restoring model; the wave torques the model does not know (1-1.5 N m,
+  // ~3 deg rocking) are covered by the torque noise density (measured 0.4 deg).
+  EXPECT_LT(st.tilt_rms, 1.0 * kDeg);
+  EXPECT_LT(st.yaw_rms, 1.5 * kDeg);
+  EXPECT_LT((filter.x().segment<3>(Mb3dFilter::kBias) - sim.gyro_bias).norm(), 0.005);
+  EXPECT_LT(st.position_nees, 6.0);  // not over-confident (the model noise makes it cautious)
+}
+
+TEST(MbcfFilter, TracksFossenTruthWithWaves) {
+  SensorSimulator sim;
+  const Scenario sc = test::fossenScenario(60.0, &sim);
+  MbcfParams params;
+  params.frontend.gps_lever_arm_frd = sim.lever_frd;
+  MbcfFilter filter(params);
+  const RunStats st =
+      test::run(&filter, sc, 20.0, [](const MbcfFilter& f) { return f.covariance(); });
+  print("mbcf", st);
+  EXPECT_GT(st.samples, 3900);
+  EXPECT_EQ(st.covariance_failures, 0);
+  EXPECT_LT(st.position_rms, 0.5 * st.gps_rms);
+  EXPECT_LT(st.velocity_rms, 0.1);
+  EXPECT_LT(st.tilt_rms, 1.5 * kDeg);
+  EXPECT_LT(st.yaw_rms, 1.5 * kDeg);
+  EXPECT_LT(st.position_nees, 6.0);
+}
+
+TEST(MbcfFilter, ThrustCompensationImprovesTiltUnderAcceleration) {
+  // Thrust steps 0 <-> 2 x 60 N every 6 s: surge accelerations up to 0.77 m/s^2 would tilt the
+  // uncompensated gravity direction by up to 4.5 deg.
+  SensorSimulator sim;
+  const Scenario sc = test::fossenScenario(40.0, &sim, test::ThrustProfile::kSurgeSteps);
+  MbcfParams params;
+  params.frontend.gps_lever_arm_frd = sim.lever_frd;
+  MbcfFilter compensated(params);
+  const RunStats with =
+      test::run(&compensated, sc, 5.0, [](const MbcfFilter& f) { return f.covariance(); });
+  MbcfParams no_model = params;
+  no_model.compensate_model_acceleration = false;
+  MbcfFilter uncompensated(no_model);
+  const RunStats without =
+      test::run(&uncompensated, sc, 5.0, [](const MbcfFilter& f) { return f.covariance(); });
+  std::printf("[mbcf] tilt RMS with thrust compensation %.3f deg, without %.3f deg\n",
+              with.tilt_rms / kDeg, without.tilt_rms / kDeg);
+  EXPECT_LT(with.tilt_rms, without.tilt_rms);
+}
+
+TEST(AllFilters, CovarianceStaysSymmetricPositiveDefiniteOverTenMinutes) {
+  // 60000 noisy IMU steps (plus 6000 compass, 3000 GPS and 6000 thrust updates) per filter.
+  SensorSimulator sim_turn, sim_model;
+  const Scenario turn = test::constantTurnScenario(600.0, &sim_turn);
+  const Scenario model = test::fossenScenario(600.0, &sim_model);
+  IcParams ic_params;
+  ic_params.frontend.gps_lever_arm_frd = sim_turn.lever_frd;
+  IcFilter ic(ic_params);
+  const RunStats ic_st =
+      test::run(&ic, turn, 500.0, [](const IcFilter& f) { return f.covariance(); });
+  Mb3dParams mb3d_params;
+  mb3d_params.frontend.gps_lever_arm_frd = sim_model.lever_frd;
+  Mb3dFilter mb3d(mb3d_params);
+  const RunStats mb3d_st =
+      test::run(&mb3d, model, 500.0, [](const Mb3dFilter& f) { return f.covariance(); });
+  MbcfParams mbcf_params;
+  mbcf_params.frontend.gps_lever_arm_frd = sim_model.lever_frd;
+  MbcfFilter mbcf(mbcf_params);
+  const RunStats mbcf_st =
+      test::run(&mbcf, model, 500.0, [](const MbcfFilter& f) { return f.covariance(); });
+  print("ic 600 s", ic_st);
+  print("mb3d 600 s", mb3d_st);
+  print("mbcf 600 s", mbcf_st);
+  for (const RunStats* st : {&ic_st, &mb3d_st, &mbcf_st}) {
+    EXPECT_EQ(st->covariance_failures, 0);
+    EXPECT_GT(st->samples, 9900);
+    // Still tracking at the end (no slow divergence): the same bounds as the 60 s runs.
+    EXPECT_LT(st->position_rms, 0.5 * st->gps_rms);
+  }
+}
+
+TEST(Mb3dModel, SteadyStatesMatchAnalyticSolution) {
+  // Constant equal thrust T per thruster: u_ss = 2T / D_x. Differential +-T: the moment
+  // 2 * 0.5 m * T gives r_ss = T / D_psi (C(nu) couples sway; small here). No GPS needed.
+  Mb3dParams params;
+  Mb3dFilter filter(params);
+  Mb3dFilter::StateVector x = Mb3dFilter::StateVector::Zero();
+  filter.initialize(0.0, x, Mb3dFilter::Covariance::Identity());
+  ThrustSample cmd;
+  cmd.stamp = 0.0;
+  cmd.thrust = {40.0, 40.0};
+  filter.processThrust(cmd);
+  for (int k = 1; k <= 60; ++k) {  // re-command every second (command timeout 1 s)
+    cmd.stamp = k;
+    filter.processThrust(cmd);
+  }
+  EXPECT_NEAR(filter.x()(Mb3dFilter::kLinVel), 80.0 / 80.0, 1e-6);
+  EXPECT_NEAR(filter.x()(Mb3dFilter::kAngVel + 2), 0.0, 1e-12);
+  Mb3dFilter turning(params);
+  turning.initialize(0.0, x, Mb3dFilter::Covariance::Identity());
+  cmd.thrust = {10.0, -10.0};
+  for (int k = 0; k <= 30; ++k) {
+    cmd.stamp = k;
+    turning.processThrust(cmd);
+  }
+  EXPECT_NEAR(turning.x()(Mb3dFilter::kAngVel + 2), 10.0 / 200.0, 1e-6);  // to starboard (+r)
+  EXPECT_NEAR(turning.x()(Mb3dFilter::kLinVel), 0.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace asv_estimation
