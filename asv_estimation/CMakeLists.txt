@@ -13,7 +13,7 @@ pkg_check_modules(PROJ REQUIRED proj)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_core
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
   CATKIN_DEPENDS asv_common ${ASV_ESTIMATION_ROS_DEPS}
   DEPENDS EIGEN3 GeographicLib
 )
@@ -38,7 +38,10 @@ target_link_libraries(${PROJECT_NAME}_core ${GeographicLib_LIBRARIES} ${PROJ_LIB
   ${asv_common_LIBRARIES})
 
 # ROS wrappers: one instantiation unit per filter, thin nodelet and node shells.
+# EstimatorAdapter (include/asv_estimation/ros/) is exported: the headless bag processor drives
+# the same message-to-estimate code as the nodelets.
 add_library(${PROJECT_NAME}_ros
+  src/ros/estimator_adapter.cpp
   src/ros/ros_conversions.cpp
   src/ros/wrapper_ic.cpp
   src/ros/wrapper_mb3d.cpp

@@ -1,0 +1,84 @@
+// One estimator behind ROS messages, without a node: configuration, sensor mountings, message
+// conversion and the odometry/status it produces. The nodelets wrap it with subscribers, a TF
+// listener and publishers; the headless bag processor feeds it straight from a bag. Both thus run
+// the same code from message to estimate.
+#pragma once
+
+#include <asv_msgs/CompassHeading.h>
+#include <asv_msgs/EstimatorStatus.h>
+#include <asv_msgs/ThrusterCommand.h>
+#include <nav_msgs/Odometry.h>
+#include <sensor_msgs/Imu.h>
+#include <sensor_msgs/NavSatFix.h>
+
+#include <Eigen/Geometry>
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "asv_estimation/estimator.h"
+#include "asv_estimation/geodesy.h"
+#include "asv_estimation/params.h"
+
+namespace asv_estimation {
+
+class EstimatorAdapter {
+ public:
+  /// Pose of a sensor frame in base_link (FLU): q_base_sensor, t_base_sensor [m]. Returns false
+  /// while the mounting is unknown (its messages are then dropped and counted as unmounted).
+  using MountLookup = std::function<bool(
+      const std::string& base_frame, const std::string& sensor_frame,
+      Eigen::Quaterniond* q_base_sensor, Eigen::Vector3d* t_base_sensor, std::string* error)>;
+
+  /// kind: "ic" | "mb3d" | "mbcf". Reads `config_file` with asv_common::StrictConfig; throws
+  /// (naming every bad key, or the unknown kind) when it is unusable.
+  EstimatorAdapter(const std::string& kind, const std::string& config_file, MountLookup lookup);
+  ~EstimatorAdapter();
+
+  // Each returns false when the message was dropped before the filter (mounting unknown); the
+  // filter itself counts what it rejects.
+  bool onImu(const sensor_msgs::Imu& msg);
+  bool onGps(const sensor_msgs::NavSatFix& msg);
+  bool onCompass(const asv_msgs::CompassHeading& msg);
+  bool onThrust(const asv_msgs::ThrusterCommand& msg);
+  /// End of a recording: releases every buffered measurement.
+  void flush();
+
+  /// The estimate as odometry when it advanced since the last call, else null.
+  nav_msgs::OdometryPtr takeOdometry();
+  asv_msgs::EstimatorStatusPtr status(const ros::Time& stamp) const;
+  /// GPS fix in the world frame (ENU) with the filter's own converter; false if unconvertible.
+  bool worldPosition(const sensor_msgs::NavSatFix& msg, Eigen::Vector3d* enu) const;
+
+  const Estimator& filter() const { return *filter_; }
+  const OutputParams& output() const { return output_; }
+  void setPublishTf(bool publish) { output_.publish_tf = publish; }
+  /// True when every sensor's mounting has been found.
+  bool mounted() const;
+  /// Messages dropped because their sensor's mounting was unknown.
+  std::uint64_t unmountedDrops() const { return unmounted_drops_; }
+  const std::string& lastMountError() const { return last_mount_error_; }
+
+ private:
+  struct Mount {
+    std::string frame;
+    bool known = false;
+    Eigen::Quaterniond q_base_sensor = Eigen::Quaterniond::Identity();
+    Eigen::Vector3d t_base_sensor = Eigen::Vector3d::Zero();
+  };
+  bool mount(Mount* m, const std::string& message_frame);
+
+  MountLookup lookup_;
+  OutputParams output_;
+  std::vector<std::string> thruster_names_;
+  std::unique_ptr<GeodeticConverter> geodesy_;
+  double grid_convergence_ = 0.0;
+  std::unique_ptr<Estimator> filter_;
+  Mount imu_mount_, gps_mount_, compass_mount_;
+  double last_taken_stamp_ = -1.0;
+  std::uint64_t unmounted_drops_ = 0;
+  std::string last_mount_error_;
+};
+
+}  // namespace asv_estimation
