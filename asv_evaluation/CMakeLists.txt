@@ -8,7 +8,7 @@ find_package(GeographicLib REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}
+  LIBRARIES ${PROJECT_NAME} ${PROJECT_NAME}_ros
   CATKIN_DEPENDS geometry_msgs nav_msgs rosbag sensor_msgs
   DEPENDS EIGEN3
 )
@@ -19,15 +19,19 @@ include_directories(SYSTEM ${EIGEN3_INCLUDE_DIR})
 add_library(${PROJECT_NAME} src/file_io.cpp src/metrics.cpp src/report.cpp src/statistics.cpp
   src/trajectory.cpp)
 
-# ROS side: the bag reader. The core above holds every metric.
+# ROS side: message conversions and the bag reader. The core above holds every metric.
+add_library(${PROJECT_NAME}_ros src/ros/conversions.cpp)
+target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME} ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_ros ${catkin_EXPORTED_TARGETS})
+
 add_executable(evaluate src/ros/evaluate_bag.cpp)
 target_include_directories(evaluate SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
-target_link_libraries(evaluate ${PROJECT_NAME} ${catkin_LIBRARIES} ${GeographicLib_LIBRARIES})
+target_link_libraries(evaluate ${PROJECT_NAME}_ros ${catkin_LIBRARIES} ${GeographicLib_LIBRARIES})
 
 catkin_install_python(PROGRAMS scripts/plot_evaluation.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-install(TARGETS ${PROJECT_NAME} evaluate
+install(TARGETS ${PROJECT_NAME} ${PROJECT_NAME}_ros evaluate
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})

@@ -25,6 +25,7 @@
 
 #include "asv_evaluation/file_io.h"
 #include "asv_evaluation/report.h"
+#include "asv_evaluation/ros/conversions.h"
 
 namespace ae = asv_evaluation;
 
@@ -103,21 +104,6 @@ Arguments parse(int argc, char** argv) {
   return a;
 }
 
-ae::TrajectorySample fromOdometry(const nav_msgs::Odometry& odom) {
-  ae::TrajectorySample s;
-  s.t = odom.header.stamp.toSec();
-  const auto& p = odom.pose.pose.position;
-  const auto& q = odom.pose.pose.orientation;
-  s.position = Eigen::Vector3d(p.x, p.y, p.z);
-  s.attitude = Eigen::Quaterniond(q.w, q.x, q.y, q.z);
-  s.has_attitude = true;
-  // nav_msgs/Odometry carries the twist in child_frame_id (base_link): rotate it into map.
-  const auto& v = odom.twist.twist.linear;
-  s.velocity = s.attitude.normalized() * Eigen::Vector3d(v.x, v.y, v.z);
-  s.has_velocity = true;
-  return s;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -143,7 +129,8 @@ int main(int argc, char** argv) {
     for (const rosbag::MessageInstance& m : view) {
       const std::string& topic = m.getTopic();
       if (topic == "/ground_truth/odometry") {
-        if (auto o = m.instantiate<nav_msgs::Odometry>()) truth_odometry.append(fromOdometry(*o));
+        if (auto o = m.instantiate<nav_msgs::Odometry>())
+          truth_odometry.append(ae::trajectorySampleFromOdometry(*o));
       } else if (topic == "/ground_truth/prism") {
         if (auto p = m.instantiate<geometry_msgs::PointStamped>()) {
           ae::TrajectorySample s;
@@ -166,7 +153,7 @@ int main(int argc, char** argv) {
       } else {
         const std::string name = topic.substr(1, topic.find('/', 1) - 1);
         if (auto o = m.instantiate<nav_msgs::Odometry>())
-          estimates.at(name).append(fromOdometry(*o));
+          estimates.at(name).append(ae::trajectorySampleFromOdometry(*o));
       }
     }
   }
