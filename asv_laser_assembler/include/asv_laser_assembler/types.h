@@ -1,0 +1,67 @@
+// Plain data types of the ROS-free assembler core. Times are double seconds; the fixed frame is
+// whatever frame the pose samples are expressed in (`map` on the boat).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace asv_laser_assembler {
+
+/// One planar scan, mirroring sensor_msgs/LaserScan without owning its arrays (no copy per scan).
+struct ScanView {
+  double stamp = 0.0;             ///< [s] time of beam 0 (laser clock = ROS time)
+  double angle_min = 0.0;         ///< [rad] angle of beam 0 about +z of the laser frame, 0 = +x
+  double angle_increment = 0.0;   ///< [rad] between consecutive beams
+  double time_increment = 0.0;    ///< [s] between consecutive beams
+  double range_min = 0.0;         ///< [m] sensor limit from the driver
+  double range_max = 0.0;         ///< [m] sensor limit from the driver
+  const float* ranges = nullptr;  ///< [m]
+  std::size_t num_ranges = 0;
+  /// Device units; a scanner without intensities sends none (num_intensities == 0).
+  const float* intensities = nullptr;
+  std::size_t num_intensities = 0;
+};
+
+/// One assembled point. Layout = the PointCloud2 layout published on /laser/sweep (8 float32).
+struct SweepPoint {
+  float x, y, z;                       ///< [m] beam end point in the fixed frame
+  float intensity;                     ///< device units (0 when the scanner sends none)
+  float t_offset;                      ///< [s] beam time minus the sweep's start_time
+  float origin_x, origin_y, origin_z;  ///< [m] laser optical centre in the fixed frame at beam time
+};
+static_assert(sizeof(SweepPoint) == 8 * sizeof(float), "SweepPoint must stay 8 packed floats");
+
+/// Direction of the nod angle (calibrated encoder angle) during a half sweep.
+enum class NodDirection : int8_t { kUnknown = 0, kIncreasing = 1, kDecreasing = -1 };
+
+struct Sweep {
+  double start_time =
+      0.0;  ///< [s] reversal time that opened the sweep (first beam for the first one)
+  double end_time = 0.0;                            ///< [s] time of the last point
+  NodDirection direction = NodDirection::kUnknown;  ///< of the first stroke in the sweep
+  std::vector<SweepPoint> points;                   ///< in beam-time order
+};
+
+/// Everything the assembler rejected or dropped, so that no loss is silent.
+struct AssemblerCounters {
+  std::uint64_t scans_received = 0;
+  std::uint64_t scans_processed = 0;
+  std::uint64_t scans_rejected_empty = 0;
+  std::uint64_t scans_rejected_stamp = 0;           ///< non-finite, out-of-order or duplicate stamp
+  std::uint64_t scans_rejected_time_increment = 0;  ///< negative, non-finite or too long a scan
+  std::uint64_t scans_rejected_angles = 0;          ///< non-finite or zero angle increment
+  std::uint64_t scans_rejected_intensity_size = 0;  ///< intensities neither empty nor one per beam
+  std::uint64_t beams_total = 0;                    ///< beams of processed scans
+  std::uint64_t beams_out_of_range = 0;  ///< non-finite or outside [range_min, range_max]
+  std::uint64_t beams_no_encoder = 0;    ///< outside the encoder buffer or inside an encoder gap
+  std::uint64_t beams_encoder_stalled = 0;
+  std::uint64_t beams_no_pose = 0;  ///< outside the pose buffer or inside a pose gap
+  std::uint64_t points_assembled = 0;
+  std::uint64_t encoder_samples_rejected = 0;  ///< non-finite, out-of-order or duplicate stamp
+  std::uint64_t pose_samples_rejected = 0;     ///< non-finite, unnormalisable, out of order
+  std::uint64_t sweeps_emitted = 0;
+  std::uint64_t sweeps_rejected_too_few_points = 0;
+};
+
+}  // namespace asv_laser_assembler
