@@ -1,0 +1,19 @@
+cmake_minimum_required(VERSION 3.10)
+project(launch_files)
+
+find_package(catkin REQUIRED)
+catkin_package()
+
+install(DIRECTORY launch urdf DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(roslaunch REQUIRED)
+  # Every shipped launch file must parse and name only packages and arguments that exist.
+  roslaunch_add_file_check(launch/boat.launch)
+  roslaunch_add_file_check(launch/boat.launch estimator:=all)
+  roslaunch_add_file_check(launch/vessel_description.launch)
+  roslaunch_add_file_check(launch/replay_bag.launch bag:=/tmp/none.bag)
+  foreach(filter ic mb3d mbcf)
+    roslaunch_add_file_check(launch/replay_${filter}.launch bag:=/tmp/none.bag)
+  endforeach()
+endif()
