@@ -86,6 +86,12 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(${PROJECT_NAME}_${_test} PRIVATE ASV_SCENARIO_DIR="${ASV_SCENARIO_DIR}")
   endforeach()
 
+  # TEST-ONLY linear Fossen mode against its analytic solutions.
+  catkin_add_gtest(${PROJECT_NAME}_test_linear_fossen test/test_linear_fossen.cpp)
+  target_link_libraries(${PROJECT_NAME}_test_linear_fossen ${PROJECT_NAME}_core ${GTEST_MAIN_LIBRARIES})
+  target_compile_definitions(${PROJECT_NAME}_test_linear_fossen PRIVATE
+    ASV_SCENARIO_DIR="${ASV_SCENARIO_DIR}" ASV_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test")
+
   catkin_add_gtest(${PROJECT_NAME}_test_bag_determinism test/test_bag_determinism.cpp)
   target_include_directories(${PROJECT_NAME}_test_bag_determinism PRIVATE src/ros)
   target_link_libraries(${PROJECT_NAME}_test_bag_determinism ${PROJECT_NAME}_bag ${GTEST_MAIN_LIBRARIES})

@@ -72,6 +72,12 @@ const StaticTransform& mountOf(const std::vector<StaticTransform>& mounts,
 
 void readVessel(StrictConfig* c, Scenario* s) {
   VesselParameters& v = s->vessel;
+  v.model = c->getString("vessel.model", {"nonlinear", "linear_fossen"}) == "linear_fossen"
+                ? VesselModel::kLinearFossen
+                : VesselModel::kNonlinear;
+  v.linear_fossen.inertia_kgm2 = vector3(c, "vessel.linear_fossen.inertia", 1e-3, 1e6);
+  v.linear_fossen.damping = vector6(c, "vessel.linear_fossen.damping", 0.0, 1e6);
+  v.linear_fossen.restoring = vector3(c, "vessel.linear_fossen.restoring", 0.0, 1e6);
   v.mass_kg = c->getDouble("vessel.mass", 1.0, 10000.0);
   v.hull_length_m = c->getDouble("vessel.hull_length", 0.1, 50.0);
   v.hull_beam_m = c->getDouble("vessel.hull_beam", 0.1, 20.0);

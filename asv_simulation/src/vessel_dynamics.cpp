@@ -43,6 +43,12 @@ VesselDynamics::VesselDynamics(const VesselParameters& p) : parameters_(p) {
         (p.inertia_kgm2.array() > 0.0).all() && (p.added_mass.array() >= 0.0).all())) {
     throw std::invalid_argument("VesselDynamics: non-physical vessel parameters");
   }
+  if (p.model == VesselModel::kLinearFossen &&
+      !((p.linear_fossen.inertia_kgm2.array() > 0.0).all() &&
+        (p.linear_fossen.damping.array() >= 0.0).all() &&
+        (p.linear_fossen.restoring.array() >= 0.0).all())) {
+    throw std::invalid_argument("VesselDynamics: non-physical linear Fossen parameters");
+  }
   if (p.equilibriumDraft() >= p.hull_height_m) {
     throw std::invalid_argument("VesselDynamics: the hull cannot float this mass");
   }
@@ -65,7 +71,9 @@ VesselDynamics::VesselDynamics(const VesselParameters& p) : parameters_(p) {
 VesselState VesselDynamics::restingState(const Eigen::Vector2d& position_map_m,
                                          double enu_yaw_rad) const {
   VesselState s;
-  s.position_map_m << position_map_m, parameters_.equilibriumCogHeight();
+  const double cog_height_m =
+      parameters_.model == VesselModel::kLinearFossen ? 0.0 : parameters_.equilibriumCogHeight();
+  s.position_map_m << position_map_m, cog_height_m;
   s.orientation_map_base =
       Eigen::Quaterniond(Eigen::AngleAxisd(enu_yaw_rad, Eigen::Vector3d::UnitZ()));
   s.thrust_n.assign(parameters_.thrusters.size(), 0.0);
@@ -120,8 +128,61 @@ VesselDynamics::Wrench VesselDynamics::hydrostatics(const Eigen::Vector3d& posit
   return w;
 }
 
+StateDerivative VesselDynamics::linearFossenDerivative(const VesselState& state,
+                                                       const StepInputs& inputs,
+                                                       double stage_offset_s) const {
+  const VesselParameters& p = parameters_;
+  const LinearFossenParameters& lf = p.linear_fossen;
+  const Eigen::Matrix3d rotation = state.orientation_map_base.toRotationMatrix();
+  // The paper writes the model in NED/FRD; R_ned_frd = P R_enu_flu F with the axis maps P
+  // (ENU<->NED) and F (FLU<->FRD). F is a proper rotation (pi about x), so the inertial,
+  // Coriolis and damping terms keep their form in FLU; only the restoring terms need the NED
+  // roll and pitch.
+  Eigen::Matrix3d enu_from_ned;
+  enu_from_ned << 0, 1, 0, 1, 0, 0, 0, 0, -1;
+  const Eigen::Matrix3d flu_from_frd = Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal();
+  const Eigen::Matrix3d r_ned_frd = enu_from_ned * rotation * flu_from_frd;
+  const double roll_ned = std::atan2(r_ned_frd(2, 1), r_ned_frd(2, 2));
+  const double pitch_ned = -std::asin(std::max(-1.0, std::min(1.0, r_ned_frd(2, 0))));
+  const double down_m = -state.position_map_m.z();
+  // Restoring terms of Eq. 4 in FRD, then back to FLU.
+  const Eigen::Vector3d restoring_force_frd(0.0, 0.0, lf.restoring.x() * down_m);
+  const Eigen::Vector3d restoring_moment_frd(lf.restoring.y() * roll_ned,
+                                             lf.restoring.z() * pitch_ned, 0.0);
+
+  Eigen::Vector3d force_base = -flu_from_frd * restoring_force_frd;
+  Eigen::Vector3d moment_base = -flu_from_frd * restoring_moment_frd;
+  for (std::size_t i = 0; i < p.thrusters.size(); ++i) {
+    const double start = i < state.thrust_n.size() ? state.thrust_n[i] : 0.0;
+    const double command = i < inputs.thrust_command_n.size() ? inputs.thrust_command_n[i] : 0.0;
+    const Eigen::Vector3d f =
+        p.thrusters[i].direction_base * laggedThrust(i, start, command, stage_offset_s);
+    force_base += f;
+    moment_base += p.thrusters[i].position_base_m.cross(f);
+  }
+  const Eigen::Vector3d& v = state.linear_velocity_base_mps;
+  const Eigen::Vector3d& omega = state.angular_velocity_base_radps;
+  // Eq. 2-3: M nu_dot + C(nu) nu + D nu + G eta = tau with M = diag(m, m, m, I), C(nu) nu =
+  // [m omega x v; omega x (I omega)].
+  StateDerivative d;
+  d.linear_acceleration_base_mps2 =
+      (force_base - p.mass_kg * omega.cross(v) - lf.damping.head<3>().cwiseProduct(v)) / p.mass_kg;
+  d.angular_acceleration_base_radps2 =
+      (moment_base - omega.cross(lf.inertia_kgm2.cwiseProduct(omega)) -
+       lf.damping.tail<3>().cwiseProduct(omega))
+          .cwiseQuotient(lf.inertia_kgm2);
+  d.position_rate_map_mps = rotation * v;
+  const Eigen::Quaterniond& q = state.orientation_map_base;
+  const Eigen::Quaterniond q_dot = q * Eigen::Quaterniond(0.0, omega.x(), omega.y(), omega.z());
+  d.orientation_rate << 0.5 * q_dot.w(), 0.5 * q_dot.x(), 0.5 * q_dot.y(), 0.5 * q_dot.z();
+  return d;
+}
+
 StateDerivative VesselDynamics::derivative(const VesselState& state, const StepInputs& inputs,
                                            double stage_offset_s) const {
+  if (parameters_.model == VesselModel::kLinearFossen) {
+    return linearFossenDerivative(state, inputs, stage_offset_s);
+  }
   const VesselParameters& p = parameters_;
   const Eigen::Matrix3d rotation = state.orientation_map_base.toRotationMatrix();
   const Eigen::Vector3d& v = state.linear_velocity_base_mps;

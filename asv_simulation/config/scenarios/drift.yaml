@@ -16,6 +16,11 @@ datum:                                   # origin of map (ENU) on WGS84
   height: 406.0                          # ellipsoidal height of the lake surface [m] (default: 406.0)
 
 vessel:
+  model: nonlinear                       # nonlinear | linear_fossen (TEST-ONLY: the boat is the paper's linear model, Eq. 1-4) [-] (default: nonlinear)
+  linear_fossen:                         # used only with model: linear_fossen; mass is vessel.mass; equilibrium CoG at map z = 0
+    inertia: [5.0, 2.0, 190.0]           # I_phi, I_theta, I_psi [kg m^2] (default: [5, 2, 190], paper Table 1)
+    damping: [80.0, 1000.0, 900.0, 0.5, 0.5, 200.0]  # D_x, D_y, D_z [kg/s], D_phi, D_theta, D_psi [kg m^2/s] (default: Table 1)
+    restoring: [600.0, 70.0, 70.0]       # G_z [kg/s^2], G_phi, G_theta [kg m^2/s^2] (default: [600, 70, 70], Table 1)
   mass: 155.0                            # [kg] (default: 155.0, paper)
   hull_length: 2.5                       # box hull length [m] (default: 2.5, paper)
   hull_beam: 1.8                         # box hull beam [m] (default: 1.8, paper)

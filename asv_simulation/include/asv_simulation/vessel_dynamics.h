@@ -27,7 +27,25 @@ struct ThrusterParameters {
   double max_thrust_n = 60.0;                                 // saturation [N]
 };
 
+/// Which equations of motion the simulator integrates. kLinearFossen is a TEST-ONLY mode: the
+/// boat then IS the paper's linear model (Eq. 1-4), written here independently of the
+/// estimators, so that model identification can be checked against known parameters.
+enum class VesselModel { kNonlinear, kLinearFossen };
+
+/// Parameters of the linear Fossen model (paper Table 1 layout); the mass is
+/// VesselParameters::mass_kg. Its equilibrium is the CoG at map z = 0, level; waves, wind and
+/// current are ignored.
+struct LinearFossenParameters {
+  Eigen::Vector3d inertia_kgm2 = Eigen::Vector3d(5.0, 2.0, 190.0);  // I_phi, I_theta, I_psi
+  // D_x, D_y, D_z [kg/s], D_phi, D_theta, D_psi [kg m^2/s]
+  Vector6d damping = (Vector6d() << 80.0, 1000.0, 900.0, 0.5, 0.5, 200.0).finished();
+  // G_z [kg/s^2] on the CoG height, G_phi, G_theta [kg m^2/s^2] on NED roll and pitch.
+  Eigen::Vector3d restoring = Eigen::Vector3d(600.0, 70.0, 70.0);
+};
+
 struct VesselParameters {
+  VesselModel model = VesselModel::kNonlinear;
+  LinearFossenParameters linear_fossen;  // used only when model == kLinearFossen
   double mass_kg = 155.0;
   double hull_length_m = 2.5, hull_beam_m = 1.8, hull_height_m = 0.9;  // box hull [m]
   // CoG relative to the centre of the hull's bottom face, FLU [m] (z = height above keel).
@@ -115,6 +133,8 @@ class VesselDynamics {
     Eigen::Vector3d force_base = Eigen::Vector3d::Zero();
     Eigen::Vector3d moment_base = Eigen::Vector3d::Zero();
   };
+  StateDerivative linearFossenDerivative(const VesselState& state, const StepInputs& inputs,
+                                         double stage_offset_s) const;
   Wrench hydrostatics(const Eigen::Vector3d& position_map_m, const Eigen::Matrix3d& rotation,
                       const StepInputs& inputs, double stage_offset_s) const;
 
