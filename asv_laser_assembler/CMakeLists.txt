@@ -10,7 +10,7 @@ find_package(benchmark REQUIRED)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
-  CATKIN_DEPENDS asv_common geometry_msgs nav_msgs nodelet roscpp sensor_msgs
+  CATKIN_DEPENDS asv_common asv_msgs geometry_msgs nav_msgs nodelet roscpp sensor_msgs
   DEPENDS EIGEN3
 )
 
