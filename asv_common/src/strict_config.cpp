@@ -201,7 +201,13 @@ std::vector<std::string> StrictConfig::childKeys(const std::string& key) {
     addError(key, "missing or not a map");
     return keys;
   }
-  for (const auto& item : node) keys.push_back(item.first.as<std::string>());
+  for (const auto& item : node) {
+    if (!item.first.IsScalar()) {
+      addError(key, "has a key that is not a plain name");
+      continue;
+    }
+    keys.push_back(item.first.Scalar());
+  }
   return keys;
 }
 
@@ -209,7 +215,9 @@ void StrictConfig::collectLeaves(const YAML::Node& node, const std::string& pref
                                  std::vector<std::string>* leaves) const {
   if (node.IsMap() && node.size() > 0) {
     for (const auto& item : node) {
-      const std::string name = item.first.as<std::string>();
+      // A sequence or map used as a key (YAML allows it) cannot name a parameter.
+      const std::string name =
+          item.first.IsScalar() ? item.first.Scalar() : std::string("<non-scalar key>");
       collectLeaves(item.second, prefix.empty() ? name : prefix + "." + name, leaves);
     }
   } else {

@@ -88,3 +88,12 @@ TEST(StrictConfig, UnreadableFileAndBadYamlAreNamed) {
   EXPECT_THROW(StrictConfig::fromString("a: [1, 2\n", "broken.yaml"), ConfigError);
   EXPECT_THROW(StrictConfig::fromString("- 1\n- 2\n", "list.yaml"), ConfigError);
 }
+
+TEST(StrictConfig, NonScalarKeysAreConfigErrorsNotCrashes) {
+  // Found by fuzz/fuzz_config: yaml-cpp lets a sequence be a key.
+  StrictConfig top = StrictConfig::fromString("? [a, b]\n: 1\n", "seq_key.yaml");
+  EXPECT_THROW(top.finish(), ConfigError);
+  StrictConfig nested = StrictConfig::fromString("m: {[1]: 2}\n", "nested.yaml");
+  nested.childKeys("m");
+  EXPECT_THROW(nested.finish(), ConfigError);
+}
