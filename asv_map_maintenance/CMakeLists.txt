@@ -17,7 +17,7 @@ generate_messages(DEPENDENCIES geometry_msgs sensor_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_core
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
   CATKIN_DEPENDS asv_common geometry_msgs message_runtime nav_msgs nodelet pluginlib roscpp
     sensor_msgs std_srvs tf2 tf2_eigen tf2_ros
   DEPENDS EIGEN3
@@ -42,12 +42,16 @@ add_library(${PROJECT_NAME}_core
 target_link_libraries(${PROJECT_NAME}_core ${asv_common_LIBRARIES})
 
 # --- ROS wrappers --------------------------------------------------------------------------------
+# PointCloud2 <-> core types, exported for the headless bag processor.
+add_library(${PROJECT_NAME}_ros src/ros/cloud_conversion.cpp)
+target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_ros ${catkin_EXPORTED_TARGETS})
+
 add_library(${PROJECT_NAME}_nodelet
   src/nodelets/map_maintenance_nodelet.cpp
-  src/ros/cloud_conversion.cpp
   src/ros/map_maintenance_ros.cpp
 )
-target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_nodelet ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)
 
 add_executable(map_maintenance_node src/nodelets/map_maintenance_node.cpp)
@@ -69,7 +73,7 @@ target_compile_definitions(bench_${PROJECT_NAME} PRIVATE
   ASV_SHARED_DIR_DEFAULT="${CMAKE_CURRENT_SOURCE_DIR}/../../shared"
   ASV_PACKAGE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
-install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelet
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelet ${PROJECT_NAME}_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
@@ -90,6 +94,52 @@ if(CATKIN_ENABLE_TESTING)
     catkin_add_gtest(${PROJECT_NAME}_${_test} test/${_test}.cpp test/test_scenes.cpp)
     target_link_libraries(${PROJECT_NAME}_${_test} ${PROJECT_NAME}_core ${GTEST_MAIN_LIBRARIES})
     target_compile_definitions(${PROJECT_NAME}_${_test} PRIVATE ${ASV_TEST_DEFINITIONS})
+  endforeach()
+
+  # Two sessions months apart on the simulator: missions written by asv_simulation's
+  # simulate_mission, sweeps assembled by asv_laser_assembler's assemble_bag (test dependencies,
+  # used through their commands and messages), truth from the simulator's scene (asv_simulation_core,
+  # linked in this test only).
+  find_package(asv_simulation REQUIRED)
+  find_package(asv_laser_assembler REQUIRED)
+  find_package(rosbag REQUIRED)
+  find_package(yaml-cpp REQUIRED)
+  if(TARGET simulate_mission)
+    set(ASV_SIMULATE_MISSION_EXE $<TARGET_FILE:simulate_mission>)
+  else()
+    find_program(ASV_SIMULATE_MISSION_EXE simulate_mission
+      PATHS ${asv_simulation_PREFIX}/lib/asv_simulation NO_DEFAULT_PATH)
+  endif()
+  if(TARGET assemble_bag)
+    set(ASV_ASSEMBLE_BAG_EXE $<TARGET_FILE:assemble_bag>)
+  else()
+    find_program(ASV_ASSEMBLE_BAG_EXE assemble_bag
+      PATHS ${asv_laser_assembler_PREFIX}/lib/asv_laser_assembler NO_DEFAULT_PATH)
+  endif()
+  if(asv_simulation_SOURCE_PREFIX)
+    set(ASV_SIM_SCENARIO_DIR ${asv_simulation_SOURCE_PREFIX}/config/scenarios)
+  else()
+    set(ASV_SIM_SCENARIO_DIR ${asv_simulation_PREFIX}/share/asv_simulation/config/scenarios)
+  endif()
+  if(asv_laser_assembler_SOURCE_PREFIX)
+    set(ASV_ASSEMBLER_CONFIG ${asv_laser_assembler_SOURCE_PREFIX}/config/assembler.yaml)
+  else()
+    set(ASV_ASSEMBLER_CONFIG ${asv_laser_assembler_PREFIX}/share/asv_laser_assembler/config/assembler.yaml)
+  endif()
+  catkin_add_gtest(${PROJECT_NAME}_test_sessions_simulated test/test_sessions_simulated.cpp
+    TIMEOUT 240)
+  target_include_directories(${PROJECT_NAME}_test_sessions_simulated SYSTEM PRIVATE
+    ${asv_simulation_INCLUDE_DIRS} ${rosbag_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR})
+  target_link_libraries(${PROJECT_NAME}_test_sessions_simulated ${PROJECT_NAME}_ros
+    ${asv_simulation_LIBRARIES} ${rosbag_LIBRARIES} ${catkin_LIBRARIES} ${YAML_CPP_LIBRARIES}
+    ${GTEST_MAIN_LIBRARIES})
+  target_compile_definitions(${PROJECT_NAME}_test_sessions_simulated PRIVATE ${ASV_TEST_DEFINITIONS}
+    SIMULATE_MISSION_EXE="${ASV_SIMULATE_MISSION_EXE}" ASSEMBLE_BAG_EXE="${ASV_ASSEMBLE_BAG_EXE}"
+    ASV_SIM_SCENARIO_DIR="${ASV_SIM_SCENARIO_DIR}" ASV_ASSEMBLER_CONFIG="${ASV_ASSEMBLER_CONFIG}")
+  foreach(_exe simulate_mission assemble_bag)
+    if(TARGET ${_exe})
+      add_dependencies(${PROJECT_NAME}_test_sessions_simulated ${_exe})
+    endif()
   endforeach()
 
   add_rostest_gtest(test_map_maintenance_ros test/map_maintenance_ros.test

@@ -30,8 +30,12 @@
   <depend>tf2_eigen</depend>
   <depend>tf2_ros</depend>
 
+  <test_depend>asv_laser_assembler</test_depend>
+  <test_depend>asv_simulation</test_depend>
+  <test_depend>rosbag</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
+  <test_depend>yaml-cpp</test_depend>
   <build_depend>benchmark</build_depend>
 
   <export>

@@ -1,6 +1,7 @@
 // Timing and memory of the map maintenance core (Google Benchmark; not a test).
 //   ICP of a 30k-point sweep against maps of 100k and 1M points (targets <= 50 / <= 100 ms),
-//   P(dynamic) update of one sweep against a 1M-point map (<= 50 ms), memory per map point with
+//   P(dynamic) update of one sweep against a 1M-point map (<= 50 ms; also through the exhaustive
+//   reference path, for comparison), memory per map point with
 //   all fields and the search structure (<= 100 bytes), the real car park pair (<= 150 ms).
 #include "asv_map_maintenance/dynamic_probability.h"
 #include "asv_map_maintenance/icp_registration.h"
@@ -84,6 +85,23 @@ void BM_DynamicUpdate1M(benchmark::State& state) {
       static_cast<double>(map->memoryBytes() + updater.scratchBytes()) / map->size();
 }
 BENCHMARK(BM_DynamicUpdate1M)->Unit(benchmark::kMillisecond);
+
+// The same update through the exhaustive reference path (every chunk visits every map point in
+// reach): what update() saves by its voxel index.
+void BM_DynamicUpdate1MExhaustive(benchmark::State& state) {
+  const MapMaintenanceParams p;
+  const auto map = syntheticMap(1000000, p);
+  Sweep s = sweep30k();
+  DynamicProbabilityUpdater updater(p.dynamic);
+  DynamicUpdateStats st;
+  for (auto _ : state) {
+    st = updater.updateExhaustive(s, map.get());
+    benchmark::DoNotOptimize(map->pDynamic().data());
+  }
+  state.counters["map_points"] = static_cast<double>(map->size());
+  state.counters["updated"] = static_cast<double>(st.updated);
+}
+BENCHMARK(BM_DynamicUpdate1MExhaustive)->Unit(benchmark::kMillisecond);
 
 void BM_CarPark401Onto400(benchmark::State& state) {
   const std::string shared = asv_test::sharedDir();

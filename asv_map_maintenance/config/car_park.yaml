@@ -50,6 +50,8 @@ dynamic:                        # Pomerleau et al. ICRA 2014 (ethzasl DynamicMap
 map:
   new_point_distance_m: 0.1     # [m] reading points farther than this from the map are added; default 0.1
   max_points: 5000000           # [-] map size bound, further points are refused (counted); default 5000000
+  bootstrap_points: 2000        # [-] while the map is smaller, sweeps are merged at the prior pose; default 2000
+  extend_unexplored: true       # [-] a sweep rejected only for too little overlap (it sees unmapped shore) is merged at the prior pose, so the map follows the boat; default true
   rebuild_fraction: 0.1         # [-] rebuild the k-d tree when added points exceed this fraction; default 0.1
   static_probability_threshold: 0.5   # [-] static map: P(dynamic) below this; default 0.5
   dynamic_probability_threshold: 0.5  # [-] dynamic points: P(dynamic) at or above this; default 0.5

@@ -26,6 +26,76 @@ struct Chunk {
   std::vector<Eigen::Vector3f> item_dirs;  // their unit directions from `origin`
 };
 
+// static_cast<int>(std::floor(x)) without the libm call (no SSE4.1 round on the baseline x86-64
+// target): identical for finite |x| < 2^31, which column numbers always are.
+inline int floorToInt(float x) {
+  const int i = static_cast<int>(x);
+  return x < static_cast<float>(i) ? i - 1 : i;
+}
+
+// k-d tree nodes of at most this many map points are searched point by point once a chunk may
+// reach them (smaller nodes cost more box tests than they save; never changes a result).
+constexpr std::int32_t kWalkNodePoints = 192;
+// [rad] float rounding of cell look-ups and of cos_pre: far below any angle the rule uses.
+constexpr float kAngleSlack = 1e-3f;
+
+// Whether any ray of chunk `c` may be the nearest one of a map point inside the ball (centre,
+// radius_m): conservative, so skipping a ball never changes a result. A ray is only taken when
+// its angle to the map point, seen from the chunk's mean origin, is below margin = bin + spread /
+// range; every point of the ball is within asin(radius / distance) of the centre direction, so
+// only cells within theta = that + the largest margin (+ slack) of it can hold such a ray.
+template <typename RowOf>
+bool chunkMayReach(const Chunk& c, const Eigen::Vector3f& center, float radius_m, float cutoff_m,
+                   float bin, const std::vector<int>& row_cols,
+                   const std::vector<float>& row_cos_min, const RowOf& rowOf) {
+  const Eigen::Vector3f v = center - c.origin;
+  const float distance = v.norm();
+  if (distance - radius_m > cutoff_m * 1.0001f + 1e-3f) return false;  // all beyond the cutoff
+  if (distance <= radius_m * 1.01f + 1e-3f) return true;  // the origin is (nearly) inside
+  const float nearest_m = distance - radius_m;
+  const float theta = std::asin(std::min(1.f, radius_m / distance)) + bin +
+                      c.origin_spread_m / nearest_m + kAngleSlack;
+  if (theta >= 0.5f * kPi) return true;
+  const float el = std::asin(std::max(-1.f, std::min(1.f, v.z() / distance)));
+  const float az = std::atan2(v.y(), v.x());
+  const int row_first = std::max(c.row_lo, rowOf(el - theta));
+  const int row_last = std::min(c.row_hi, rowOf(el + theta));
+  // Haversine: hav(angle) = hav(d_el) + cos(el1) cos(el2) hav(d_az) >= cos(el1) cos(el2) hav(d_az).
+  const float hav_theta = std::sin(0.5f * theta) * std::sin(0.5f * theta);
+  const float cos_el = std::cos(el);
+  for (int row = row_first; row <= row_last; ++row) {
+    const int cols = row_cols[row];
+    const std::int32_t base = c.row_offset[row - c.row_lo];
+    const float bound = cos_el * row_cos_min[row];
+    const float hav_az_max = bound > 0.f ? hav_theta / bound : 2.f;
+    if (hav_az_max >= 1.f) {  // every azimuth of the row
+      if (c.cell_start[base + cols] > c.cell_start[base]) return true;
+      continue;
+    }
+    const float d_az = 2.f * std::asin(std::sqrt(hav_az_max)) + kAngleSlack;
+    const float col_width = 2.f * kPi / static_cast<float>(cols);
+    const int col_a = floorToInt((az - d_az + kPi) / col_width) - 1;
+    const int col_b = floorToInt((az + d_az + kPi) / col_width) + 1;
+    if (col_b - col_a + 1 >= cols) {
+      if (c.cell_start[base + cols] > c.cell_start[base]) return true;
+      continue;
+    }
+    // Items in columns [a, b] of the row (wrapped at +-pi): prefix sums of cell_start.
+    const auto itemsIn = [&](int a, int b) {
+      return c.cell_start[base + b + 1] - c.cell_start[base + a];
+    };
+    std::int32_t n = 0;
+    if (col_a < 0) {
+      n = itemsIn(0, col_b) + itemsIn(col_a + cols, cols - 1);
+    } else if (col_b >= cols) {
+      n = itemsIn(col_a, cols - 1) + itemsIn(0, col_b - cols);
+    } else {
+      n = itemsIn(col_a, col_b);
+    }
+    if (n > 0) return true;
+  }
+  return false;
+}
 }  // namespace
 
 float updatedDynamicProbability(const DynamicParams& p, float p_dynamic,
@@ -88,6 +158,27 @@ std::size_t DynamicProbabilityUpdater::scratchBytes() const {
 }
 
 DynamicUpdateStats DynamicProbabilityUpdater::update(const Sweep& sweep, PointMap* map) {
+  return updateImpl(sweep, map, true);
+}
+
+DynamicUpdateStats DynamicProbabilityUpdater::updateExhaustive(const Sweep& sweep, PointMap* map) {
+  return updateImpl(sweep, map, false);
+}
+
+namespace {
+
+// Rows x columns layout; `inv_two_pi` multiplication kept as in the first implementation so that
+// cells (and thus tie-breaking between equally near rays) are bit-identical.
+int colOfRow(const std::vector<int>& row_cols, int row, float azimuth) {
+  const int cols = row_cols[row];
+  const float inv_two_pi = 1.f / (2.f * kPi);
+  return std::min(cols - 1, std::max(0, static_cast<int>((azimuth + kPi) * inv_two_pi * cols)));
+}
+
+}  // namespace
+
+DynamicUpdateStats DynamicProbabilityUpdater::updateImpl(const Sweep& sweep, PointMap* map,
+                                                         bool indexed) {
   DynamicUpdateStats stats;
   const std::size_t n_read = sweep.points.size();
   const std::size_t n_map = map->size();
@@ -105,15 +196,10 @@ DynamicUpdateStats DynamicProbabilityUpdater::update(const Sweep& sweep, PointMa
     row_cols[r] = std::max(1, static_cast<int>(std::floor(2.f * kPi * cos_min / bin)));
   }
   const float inv_bin = 1.f / bin;
-  const float inv_two_pi = 1.f / (2.f * kPi);
   const auto rowOf = [&](float elevation) {
     return std::min(n_rows - 1, std::max(0, static_cast<int>((elevation + kPi / 2) * inv_bin)));
   };
-  const auto colOf = [&](int row, float azimuth) {
-    const int cols = row_cols[row];
-    return std::min(cols - 1, std::max(0, static_cast<int>((azimuth + kPi) * inv_two_pi * cols)));
-  };
-
+  const auto colOf = [&](int row, float azimuth) { return colOfRow(row_cols, row, azimuth); };
   // Chunks of consecutive reading points whose origins stay within origin_chunk_m of the first.
   std::vector<Chunk> chunks;
   const float chunk_m = static_cast<float>(p_.origin_chunk_m);
@@ -199,95 +285,123 @@ DynamicUpdateStats DynamicProbabilityUpdater::update(const Sweep& sweep, PointMa
                             std::min(static_cast<float>(p_.sensor_range_m),
                                      c.max_range_m * (1.f + eps_a) + eps_d + c.origin_spread_m));
   }
+  // The tree holds map points [0, tree.size()) in the same order (PointMap appends only).
+  const KdTree& tree = map->index();
+  const bool use_tree = indexed && tree.size() == map->indexedCount() && tree.size() <= n_map;
   candidates_.clear();
-  for (std::size_t m = 0; m < n_map; ++m) {
+  for (std::size_t m = 0; m < (use_tree ? 0 : n_map); ++m) {
     if ((pos[m] - centre).squaredNorm() <= reach * reach)
       candidates_.push_back(static_cast<std::int32_t>(m));
   }
   const float two_pi = 2.f * kPi;
+  // The rule for one map point and one chunk: the nearest ray of the chunk within max_angle (plus
+  // the origin parallax) replaces the point's best so far when nearer in angle.
+  const auto searchChunk = [&](const Chunk& c, float cutoff2, std::int32_t m,
+                               const Eigen::Vector3f& q) {
+    const Eigen::Vector3f v = q - c.origin;
+    const float r2 = v.squaredNorm();
+    if (r2 > cutoff2 || r2 < 1e-8f) return;
+    const float r = std::sqrt(r2);
+    const float s = v.z() / r;
+    // Direction error of using the chunk's mean origin instead of the point's own.
+    const float margin = bin + c.origin_spread_m / r;
+    if (s < c.sin_el_min - margin || s > c.sin_el_max + margin) return;
+    const float el = std::asin(std::max(-1.f, std::min(1.f, s)));
+    const float az = std::atan2(v.y(), v.x());
+    // Exactly the cells that overlap [el - margin, el + margin] x [az - span, az + span].
+    const int row_first = std::max(c.row_lo, rowOf(el - margin));
+    const int row_last = std::min(c.row_hi, rowOf(el + margin));
+    // The nearest ray is picked in the chunk's frame (unit directions about the mean origin,
+    // one dot product per candidate); its angle is then recomputed from its own origin.
+    const Eigen::Vector3f map_dir = v / r;
+    // cos(margin) to fourth order: margin is a few hundredths of a radian.
+    const float margin2 = margin * margin;
+    float best_pre = 1.f - 0.5f * margin2 + margin2 * margin2 / 24.f;
+    std::int32_t best_k = -1;
+    const auto scanCell = [&](std::int32_t cell) {
+      for (std::int32_t k = c.cell_start[cell]; k < c.cell_start[cell + 1]; ++k) {
+        const float cos_pre = c.item_dirs[k].dot(map_dir);
+        if (cos_pre > best_pre) {
+          best_pre = cos_pre;
+          best_k = k;
+        }
+      }
+    };
+    // The point's own cell first: its best ray usually bounds the search so tightly that the
+    // neighbouring cells are skipped by their distance lower bound.
+    const int own_row = rowOf(el);
+    const bool own_in_chunk = own_row >= c.row_lo && own_row <= c.row_hi;
+    const int own_col = own_in_chunk ? colOf(own_row, az) : -1;
+    if (own_in_chunk) scanCell(c.row_offset[own_row - c.row_lo] + own_col);
+    for (int row = row_first; row <= row_last; ++row) {
+      const float row_bottom = -kPi / 2 + bin * static_cast<float>(row);
+      const float d_el =
+          row < own_row ? el - (row_bottom + bin) : (row > own_row ? row_bottom - el : 0.f);
+      // Every cell of the row has at least this bound: all would be skipped below (best_pre
+      // only grows), so the row is skipped at once with the same outcome.
+      if (std::max(0.f, d_el) * std::max(0.f, d_el) >= 2.f * (1.f - best_pre)) continue;
+      const int cols = row_cols[row];
+      const float az_span = margin / std::max(row_cos_min[row], 1e-3f);
+      const float col_width = two_pi / static_cast<float>(cols);
+      int col_a = floorToInt((az - az_span + kPi) / col_width);
+      int col_b = floorToInt((az + az_span + kPi) / col_width);
+      const bool whole_row = col_b - col_a + 1 >= cols;
+      if (whole_row) {
+        col_a = 0;
+        col_b = cols - 1;
+      }
+      const std::int32_t row_base = c.row_offset[row - c.row_lo];
+      for (int col_unwrapped = col_a; col_unwrapped <= col_b; ++col_unwrapped) {
+        const int col = col_unwrapped < 0
+                            ? col_unwrapped + cols
+                            : (col_unwrapped >= cols ? col_unwrapped - cols : col_unwrapped);
+        if (row == own_row && col == own_col) continue;
+        // Lower bound of the angle to any ray of this cell; skip when no better than the best.
+        float d_az = 0.f;
+        if (!whole_row) {
+          const float lo = static_cast<float>(col_unwrapped) * col_width - kPi;
+          d_az = az < lo ? lo - az : std::max(0.f, az - (lo + col_width));
+          d_az *= row_cos_min[row];
+        }
+        const float bound2 = std::max(0.f, d_el) * std::max(0.f, d_el) + d_az * d_az;
+        if (bound2 >= 2.f * (1.f - best_pre)) continue;
+        scanCell(row_base + col);
+      }
+    }
+    if (best_k < 0) return;
+    const std::int32_t j = c.items[best_k];
+    const Eigen::Vector3f w = q - sweep.origins[j];
+    const float cos_angle = ray_dirs_[j].dot(w) / w.norm();
+    if (cos_angle > best_cos_[m]) {
+      best_cos_[m] = cos_angle;
+      best_reading_[m] = j;
+    }
+  };
   for (const Chunk& c : chunks) {
     // A map point farther than every reading (plus the tolerances) can only be occluded.
     const float cutoff = c.max_range_m * (1.f + eps_a) + eps_d + c.origin_spread_m;
     const float cutoff2 = std::min(range2, cutoff * cutoff);
-    for (const std::int32_t m : candidates_) {
-      const Eigen::Vector3f v = pos[m] - c.origin;
-      const float r2 = v.squaredNorm();
-      if (r2 > cutoff2 || r2 < 1e-8f) continue;
-      const float r = std::sqrt(r2);
-      const float s = v.z() / r;
-      // Direction error of using the chunk's mean origin instead of the point's own.
-      const float margin = bin + c.origin_spread_m / r;
-      if (s < c.sin_el_min - margin || s > c.sin_el_max + margin) continue;
-      const float el = std::asin(std::max(-1.f, std::min(1.f, s)));
-      const float az = std::atan2(v.y(), v.x());
-      // Exactly the cells that overlap [el - margin, el + margin] x [az - span, az + span].
-      const int row_first = std::max(c.row_lo, rowOf(el - margin));
-      const int row_last = std::min(c.row_hi, rowOf(el + margin));
-      // The nearest ray is picked in the chunk's frame (unit directions about the mean origin,
-      // one dot product per candidate); its angle is then recomputed from its own origin.
-      const Eigen::Vector3f map_dir = v / r;
-      // cos(margin) to fourth order: margin is a few hundredths of a radian.
-      const float margin2 = margin * margin;
-      float best_pre = 1.f - 0.5f * margin2 + margin2 * margin2 / 24.f;
-      std::int32_t best_k = -1;
-      const auto scanCell = [&](std::int32_t cell) {
-        for (std::int32_t k = c.cell_start[cell]; k < c.cell_start[cell + 1]; ++k) {
-          const float cos_pre = c.item_dirs[k].dot(map_dir);
-          if (cos_pre > best_pre) {
-            best_pre = cos_pre;
-            best_k = k;
-          }
-        }
-      };
-      // The point's own cell first: its best ray usually bounds the search so tightly that the
-      // neighbouring cells are skipped by their distance lower bound.
-      const int own_row = rowOf(el);
-      const bool own_in_chunk = own_row >= c.row_lo && own_row <= c.row_hi;
-      const int own_col = own_in_chunk ? colOf(own_row, az) : -1;
-      if (own_in_chunk) scanCell(c.row_offset[own_row - c.row_lo] + own_col);
-      for (int row = row_first; row <= row_last; ++row) {
-        const int cols = row_cols[row];
-        const float az_span = margin / std::max(row_cos_min[row], 1e-3f);
-        const float col_width = two_pi / static_cast<float>(cols);
-        int col_a = static_cast<int>(std::floor((az - az_span + kPi) / col_width));
-        int col_b = static_cast<int>(std::floor((az + az_span + kPi) / col_width));
-        const bool whole_row = col_b - col_a + 1 >= cols;
-        if (whole_row) {
-          col_a = 0;
-          col_b = cols - 1;
-        }
-        const float row_bottom = -kPi / 2 + bin * static_cast<float>(row);
-        const float d_el =
-            row < own_row ? el - (row_bottom + bin) : (row > own_row ? row_bottom - el : 0.f);
-        const std::int32_t row_base = c.row_offset[row - c.row_lo];
-        for (int col_unwrapped = col_a; col_unwrapped <= col_b; ++col_unwrapped) {
-          const int col = col_unwrapped < 0
-                              ? col_unwrapped + cols
-                              : (col_unwrapped >= cols ? col_unwrapped - cols : col_unwrapped);
-          if (row == own_row && col == own_col) continue;
-          // Lower bound of the angle to any ray of this cell; skip when no better than the best.
-          float d_az = 0.f;
-          if (!whole_row) {
-            const float lo = static_cast<float>(col_unwrapped) * col_width - kPi;
-            d_az = az < lo ? lo - az : std::max(0.f, az - (lo + col_width));
-            d_az *= row_cos_min[row];
-          }
-          const float bound2 = std::max(0.f, d_el) * std::max(0.f, d_el) + d_az * d_az;
-          if (bound2 >= 2.f * (1.f - best_pre)) continue;
-          scanCell(row_base + col);
-        }
-      }
-      if (best_k < 0) continue;
-      const std::int32_t j = c.items[best_k];
-      const Eigen::Vector3f w = pos[m] - sweep.origins[j];
-      const float cos_angle = ray_dirs_[j].dot(w) / w.norm();
-      if (cos_angle > best_cos_[m]) {
-        best_cos_[m] = cos_angle;
-        best_reading_[m] = j;
-      }
+    if (!use_tree) {
+      for (const std::int32_t m : candidates_) searchChunk(c, cutoff2, m, pos[m]);
+      continue;
     }
+    // The map's k-d tree: subtrees whose bounding ball no ray of the chunk can reach are skipped.
+    const float cutoff_m = std::sqrt(cutoff2);
+    tree.walk([&](const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, std::int32_t begin,
+                  std::int32_t end) {
+      const Eigen::Vector3f center = 0.5f * (lo + hi);
+      const float radius_m = 0.5f * (hi - lo).norm();
+      if (!chunkMayReach(c, center, radius_m, cutoff_m, bin, row_cols, row_cos_min, rowOf))
+        return false;
+      if (end - begin > kWalkNodePoints) return true;
+      for (std::int32_t k = begin; k < end; ++k)
+        searchChunk(c, cutoff2, tree.originalIndex(k), tree.leafPoint(k));
+      return false;
+    });
+    // Points added since the last tree build.
+    for (std::size_t m = tree.size(); m < n_map; ++m)
+      searchChunk(c, cutoff2, static_cast<std::int32_t>(m), pos[m]);
   }
-
   auto& p_dyn = map->pDynamicMutable();
   auto& observations = map->observationsMutable();
   auto& last_seen = map->lastSeenMutable();

@@ -164,6 +164,7 @@ RegistrationResult IcpRegistration::registerPoints(const std::vector<Eigen::Vect
     const std::size_t kept = match(nullptr);
     result.iterations = it + 1;
     if (kept < static_cast<std::size_t>(icp_.min_correspondences)) {
+      result.unexplored = true;
       result.reason = "too little overlap: " + std::to_string(kept) + " correspondences within " +
                       std::to_string(icp_.max_correspondence_distance_m) + " m at iteration " +
                       std::to_string(it + 1);
@@ -273,7 +274,12 @@ RegistrationResult IcpRegistration::registerPoints(const std::vector<Eigen::Vect
   }
   if (!result.covariance.allFinite()) failed.push_back(concat("covariance is not finite"));
   std::ostringstream why;
-  for (std::size_t i = 0; i < failed.size(); ++i) why << (i ? "; " : "") << failed[i];
+  bool only_overlap = !failed.empty();
+  for (std::size_t i = 0; i < failed.size(); ++i) {
+    why << (i ? "; " : "") << failed[i];
+    only_overlap = only_overlap && failed[i].rfind("too little overlap", 0) == 0;
+  }
+  result.unexplored = only_overlap;
   result.reason = why.str();
   result.accepted = result.reason.empty();
   if (!result.accepted) result.transform = initial_guess;

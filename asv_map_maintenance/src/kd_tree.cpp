@@ -15,6 +15,11 @@ void KdTree::build(const std::vector<Eigen::Vector3f>& points, int leaf_size) {
   clear();
   leaf_size_ = std::max(1, leaf_size);
   if (points.empty()) return;
+  bounds_lo_ = bounds_hi_ = points.front();
+  for (const Eigen::Vector3f& q : points) {
+    bounds_lo_ = bounds_lo_.cwiseMin(q);
+    bounds_hi_ = bounds_hi_.cwiseMax(q);
+  }
   std::vector<std::int32_t> order(points.size());
   std::iota(order.begin(), order.end(), 0);
   nodes_.reserve(2 * points.size() / static_cast<std::size_t>(leaf_size_) + 2);

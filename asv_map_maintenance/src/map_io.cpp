@@ -200,8 +200,14 @@ std::unique_ptr<PointMap> loadMap(const std::string& path, const MapParams& map_
   }
   if (checksum_begin == std::string::npos) throw MapIoError(where + "no checksum line");
   if (!have_fields || !have_points || !have_data) throw MapIoError(where + "incomplete PCD header");
-  const std::size_t expected_bytes = points * kRowBytes;
   const std::size_t found_bytes = data.size() - pos;
+  // Compare before multiplying: a POINTS count near 2^64 / 48 would wrap the product (found by
+  // fuzz/fuzz_map_io) and let the rows be read past the end of the data.
+  if (points > found_bytes / kRowBytes + 1) {
+    throw MapIoError(where + "truncated: " + std::to_string(points) + " points announced, " +
+                     std::to_string(found_bytes) + " bytes of data found");
+  }
+  const std::size_t expected_bytes = points * kRowBytes;
   if (found_bytes < expected_bytes) {
     throw MapIoError(where + "truncated: " + std::to_string(points) + " points need " +
                      std::to_string(expected_bytes) + " bytes of data, found " +

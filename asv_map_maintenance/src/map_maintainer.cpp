@@ -2,6 +2,7 @@
 
 #include "asv_map_maintenance/map_io.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -100,11 +101,16 @@ SweepOutcome MapMaintainer::processSweep(Sweep sweep, const Eigen::Isometry3d& p
     ++map_->metadata().sessions_seen;
     session_counted_ = true;
   }
-  if (map_->empty()) {
+  // A map too small to register against (a first sweep that saw little shore) is built up at the
+  // prior pose; otherwise every later sweep would fail the overlap check and the map never grow.
+  if (map_->size() <
+      static_cast<std::size_t>(std::max<std::int64_t>(1, params_.map.bootstrap_points))) {
     if (mode_ != Mode::kMapping) {
       out.processed = false;
       return refuse("localization mode with an empty map");
     }
+    const Eigen::Isometry3f T = correction_.cast<float>();
+    for (auto& p : sweep.points) p = T * p;
     out.added = map_->addPoints(sweep.points, sweep.stamp_s, params_.dynamic.prior_dynamic);
     map_->rebuildIndex();
     out.index_rebuilt = true;
@@ -121,7 +127,17 @@ SweepOutcome MapMaintainer::processSweep(Sweep sweep, const Eigen::Isometry3d& p
   if (!out.registration.accepted) {
     ++counters_.registrations_rejected;
     out.corrected_pose = guess * prior_pose;
-    return out;  // a misregistered sweep must not enter the map
+    if (mode_ == Mode::kMapping && params_.map.extend_unexplored && out.registration.unexplored) {
+      // The sweep looks mostly at shore the map has not seen: without it the map would never
+      // follow the boat. Its points enter at the prior pose (no dynamic update: nothing to
+      // compare with); any other rejection keeps a misregistered sweep out of the map.
+      const Eigen::Isometry3f T = guess.cast<float>();
+      for (auto& p : sweep.points) p = T * p;
+      out.added = map_->addPoints(sweep.points, sweep.stamp_s, params_.dynamic.prior_dynamic);
+      out.index_rebuilt = map_->rebuildIndexIfStale();
+      out.extended_unregistered = true;
+    }
+    return out;
   }
   ++counters_.registrations_accepted;
   correction_ = out.registration.transform;

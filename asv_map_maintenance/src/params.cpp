@@ -60,6 +60,8 @@ MapMaintenanceParams readParams(asv_common::StrictConfig* c, const std::string& 
   auto& m = p.map;
   m.new_point_distance_m = c->getDouble(k("map.new_point_distance_m"), 0.001, 100.0);
   m.max_points = c->getInt(k("map.max_points"), 1000, 200000000);
+  m.bootstrap_points = c->getInt(k("map.bootstrap_points"), 0, 100000000);
+  m.extend_unexplored = c->getBool(k("map.extend_unexplored"));
   m.rebuild_fraction = c->getDouble(k("map.rebuild_fraction"), 0.0, 10.0);
   m.static_probability_threshold = c->getDouble(k("map.static_probability_threshold"), 0.0, 1.0);
   m.dynamic_probability_threshold = c->getDouble(k("map.dynamic_probability_threshold"), 0.0, 1.0);

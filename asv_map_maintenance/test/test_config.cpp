@@ -66,6 +66,8 @@ TEST(Config, ShippedYamlEqualsDefaults) {
   EXPECT_EQ(p.dynamic.sensor_range_m, 80.0);
   EXPECT_EQ(p.map.new_point_distance_m, 0.1);
   EXPECT_EQ(p.map.max_points, d.map.max_points);
+  EXPECT_EQ(p.map.bootstrap_points, d.map.bootstrap_points);
+  EXPECT_EQ(p.map.extend_unexplored, d.map.extend_unexplored);
   EXPECT_EQ(p.frame.frame_id, "map");
   EXPECT_EQ(p.frame.datum_latitude_deg, 47.32023);
 }

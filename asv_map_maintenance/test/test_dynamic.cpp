@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 using namespace asv_map_maintenance;
 
@@ -193,4 +194,74 @@ TEST(DynamicScene, EmptyInputsAreNoOps) {
   DynamicProbabilityUpdater updater(p.dynamic);
   Sweep empty;
   EXPECT_EQ(updater.update(empty, &map).updated, 0u);
+}
+
+// The indexed update() skips (chunk, voxel) pairs that provably hold no ray within the search
+// angle; on a random scene it must give bit-identical probabilities, counts, times and stats
+// to the exhaustive reference, sweep after sweep (so that differences would also compound).
+TEST(DynamicScene, IndexedUpdateEqualsExhaustiveReferenceOnRandomScene) {
+  MapMaintenanceParams p;
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<float> uni(-1.f, 1.f);
+  asv_test::Scene scene = asv_test::harbourScene();
+  for (int b = 0; b < 25; ++b) {  // random clutter: crates, posts, hulls
+    const Eigen::Vector3f c(25.f * uni(rng), 25.f * uni(rng), 0.f);
+    const Eigen::Vector3f half(0.3f + 1.5f * std::fabs(uni(rng)), 0.3f + 1.5f * std::fabs(uni(rng)),
+                               0.5f + 2.f * std::fabs(uni(rng)));
+    scene.boxes.push_back({c - Eigen::Vector3f(half.x(), half.y(), 0.f), c + half});
+  }
+  PointMap indexed_map(p.map, p.map_filters);
+  const Sweep first =
+      asv_test::castSweep(scene, {0.f, 0.f, 1.5f}, {0.f, 0.f, 1.5f}, asv_test::ScanPattern(), 0.0);
+  indexed_map.addPoints(first.points, 0.0, p.dynamic.prior_dynamic);
+  // Random points in the air and on the ground: seen through, occluded or never in view.
+  for (int i = 0; i < 20000; ++i) {
+    const Eigen::Vector3f q(35.f * uni(rng), 35.f * uni(rng), 2.5f + 2.5f * uni(rng));
+    const Eigen::Vector3f n = Eigen::Vector3f(uni(rng), uni(rng), uni(rng)).normalized();
+    indexed_map.appendRaw(q, i % 3 ? n : Eigen::Vector3f::Constant(NAN), 0.5f + 0.4f * uni(rng), 1,
+                          0.0, 0.0);
+  }
+  indexed_map.rebuildIndex();
+  // Points added after the tree build ("pending") take the indexed path's linear branch.
+  for (int i = 0; i < 3000; ++i) {
+    indexed_map.appendRaw(Eigen::Vector3f(30.f * uni(rng), 30.f * uni(rng), 3.f + 3.f * uni(rng)),
+                          Eigen::Vector3f::Constant(NAN), 0.5f, 1, 0.0, 0.0);
+  }
+  ASSERT_LT(indexed_map.indexedCount(), indexed_map.size());
+  PointMap reference_map = indexed_map;
+  DynamicProbabilityUpdater indexed(p.dynamic), reference(p.dynamic);
+  std::size_t updated = 0, occluded = 0;
+  for (int k = 0; k < 4; ++k) {
+    asv_test::ScanPattern pattern;
+    pattern.seed = 300 + k;
+    pattern.azimuth_step_rad = 0.0113f;
+    pattern.range_noise_m = 0.01f;
+    // A sensor moving 1.5 m (several origin chunks) from a random start, turning scene
+    // (the chunks see the map from different places).
+    const Eigen::Vector3f start(6.f * uni(rng), 6.f * uni(rng), 1.2f + 0.5f * uni(rng));
+    const Eigen::Vector3f end = start + Eigen::Vector3f(1.5f * uni(rng), 1.5f, 0.1f * uni(rng));
+    const Sweep s = asv_test::castSweep(scene, start, end, pattern, 10.0 * (k + 1));
+    const DynamicUpdateStats a = indexed.update(s, &indexed_map);
+    const DynamicUpdateStats b = reference.updateExhaustive(s, &reference_map);
+    EXPECT_EQ(a.chunks, b.chunks);
+    EXPECT_EQ(a.matched, b.matched);
+    EXPECT_EQ(a.updated, b.updated);
+    EXPECT_EQ(a.occluded, b.occluded);
+    EXPECT_EQ(a.confirmed, b.confirmed);
+    EXPECT_EQ(a.latched, b.latched);
+    EXPECT_GT(a.chunks, 3u);
+    updated += a.updated;
+    occluded += a.occluded;
+  }
+  std::size_t differing = 0;
+  for (std::size_t i = 0; i < indexed_map.size(); ++i) {
+    differing += indexed_map.pDynamic()[i] != reference_map.pDynamic()[i] ||
+                 indexed_map.observations()[i] != reference_map.observations()[i] ||
+                 indexed_map.lastSeen()[i] != reference_map.lastSeen()[i];
+  }
+  std::printf("[indexed vs exhaustive] %zu map points, %zu updates, %zu occluded, %zu differ\n",
+              indexed_map.size(), updated, occluded, differing);
+  EXPECT_GT(updated, indexed_map.size());  // the scenes overlap: the comparison is not vacuous
+  EXPECT_GT(occluded, 100u);
+  EXPECT_EQ(differing, 0u);
 }

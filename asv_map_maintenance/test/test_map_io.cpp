@@ -210,3 +210,25 @@ TEST(TextCloud, ReadsBothLayoutsAndRefusesCorruptLines) {
   std::remove(path.c_str());
   EXPECT_THROW(loadTextCloud(path), std::runtime_error);  // missing file
 }
+
+TEST(MapIo, PointCountThatWrapsTheSizeIsRefused) {
+  // Found by fuzz/fuzz_map_io: POINTS = 2^60 + 2 made points * 48 wrap to 96 bytes, so the size
+  // check passed and the rows were read past the end of the file. Its checksum is valid.
+  const std::string rows(
+      "\000\000\000\000\000\000\000\000\000\000\000\000\000\000\000\000\000\000\000\000\000\000"
+      "\200\077\000\000\000\077\001\000\000\000\000\000\000\000\000\000\000\000\000\000\000\000"
+      "\000\000\000\000\000\000\000\000\000\000\000\000\000\000\000\000\000\000\000\000\000\000"
+      "\000\000\000\000\200\077\000\000\000\077\001\000\000\000\000\000\000\000\000\000\000\000"
+      "\000\000\000\000\000\000\000\000",
+      96);
+  const std::string path = ::testing::TempDir() + "asv_map_points_overflow.pcd";
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << "# asv_map_format 1\n# pad " << std::string(199, 'x') << "\n"
+        << "# checksum_fnv1a64 1c45de93fcb6ca42\n"
+        << "FIELDS x y z normal_x normal_y normal_z p_dynamic observations first_seen last_seen\n"
+        << "POINTS 1152921504606846978\nDATA binary\n"
+        << rows;
+  }
+  EXPECT_THROW(loadMap(path, MapParams(), MapFilterParams(), nullptr), MapIoError);
+}

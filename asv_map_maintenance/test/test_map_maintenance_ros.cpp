@@ -102,6 +102,9 @@ TEST(MapMaintenanceNode, CorrectsPriorAndServesTheMap) {
   auto sweep_pub = nh.advertise<sensor_msgs::PointCloud2>("laser/sweep", 2);
   ASSERT_TRUE(waitFor([&] { return sweep_pub.getNumSubscribers() > 0; }, 20.0))
       << "node did not subscribe to /laser/sweep";
+  // The node's icp_odom must be connected too, or the first corrected pose can be lost under load.
+  ASSERT_TRUE(waitFor([&] { return odom_sub.getNumPublishers() > 0; }, 20.0))
+      << "node did not advertise icp_odom";
 
   // First sweep: the boat truly is at the origin -> it becomes the map.
   ros::Time stamp = ros::Time::now();

@@ -43,13 +43,20 @@ class DynamicProbabilityUpdater {
 
   /// Updates P(dynamic), observation counts and last-seen times of `map` with a sweep already
   /// registered into the map frame. The sweep must be sanitised (finite, sizes consistent).
+  /// For each origin chunk only the map's k-d tree nodes that its rays can reach are visited
+  /// (points added since the last tree build are all visited).
   DynamicUpdateStats update(const Sweep& sweep, PointMap* map);
+  /// The same rule visiting every map point within reach for every chunk: the reference the
+  /// indexed update() is tested against (identical results, several times slower).
+  DynamicUpdateStats updateExhaustive(const Sweep& sweep, PointMap* map);
 
   const DynamicParams& params() const { return p_; }
   /// Bytes of the per-map-point scratch kept between sweeps.
   std::size_t scratchBytes() const;
 
  private:
+  DynamicUpdateStats updateImpl(const Sweep& sweep, PointMap* map, bool indexed);
+
   DynamicParams p_;
   std::vector<float> best_cos_;             // per map point: cos of the best angle so far
   std::vector<std::int32_t> best_reading_;  // per map point: reading index of it

@@ -24,6 +24,9 @@ struct RegistrationResult {
   EIGEN_MAKE_ALIGNED_OPERATOR_NEW
   bool accepted = false;
   std::string reason;  // why it was rejected (empty when accepted)
+  /// Rejected only because too little of the reading lies on the map (it looks at unmapped shore):
+  /// the one rejection after which the sweep may still extend the map at the prior pose.
+  bool unexplored = false;
   /// Transform that maps the reading (as given) onto the map; the initial guess when rejected.
   Eigen::Isometry3d transform = Eigen::Isometry3d::Identity();
   /// What ICP reached before the checks (for diagnostics, also when rejected).

@@ -36,6 +36,15 @@ class KdTree {
   /// Every point within `radius` [m] of `query` (unordered).
   void radius(const Eigen::Vector3f& query, float radius, std::vector<int>* indices) const;
 
+  /// Depth-first walk: `visit(lo, hi, begin, end)` receives each node's box [m] (bounds from the
+  /// split planes, not tight) and its points [begin, end) in leaf order, and returns true to
+  /// descend into the node's children (ignored at leaves).
+  template <typename Visit>
+  void walk(const Visit& visit) const {
+    if (!nodes_.empty()) walkRecursive(0, bounds_lo_, bounds_hi_, visit);
+  }
+  const Eigen::Vector3f& leafPoint(int leaf) const { return leaf_points_[leaf]; }
+
   std::size_t size() const { return original_index_.size(); }
   bool empty() const { return original_index_.empty(); }
   /// Bytes held by the structure (points copy, index and nodes).
@@ -59,7 +68,22 @@ class KdTree {
   void radiusRecursive(std::int32_t node, const Eigen::Vector3f& q, float r2,
                        std::vector<int>* out) const;
 
+  template <typename Visit>
+  void walkRecursive(std::int32_t id, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi,
+                     const Visit& visit) const {
+    const Node& node = nodes_[id];
+    if (!visit(lo, hi, node.begin, node.end) || node.right < 0) return;
+    // Left holds coordinates <= split, right >= split (nth_element at the median).
+    Eigen::Vector3f left_hi = hi, right_lo = lo;
+    left_hi[node.dim] = node.split;
+    right_lo[node.dim] = node.split;
+    walkRecursive(id + 1, lo, left_hi, visit);
+    walkRecursive(node.right, right_lo, hi, visit);
+  }
+
   int leaf_size_ = 12;
+  Eigen::Vector3f bounds_lo_ = Eigen::Vector3f::Zero();  // [m] box of all points
+  Eigen::Vector3f bounds_hi_ = Eigen::Vector3f::Zero();
   std::vector<Node> nodes_;
   std::vector<Eigen::Vector3f> leaf_points_;  // points in leaf order
   std::vector<std::int32_t> original_index_;  // leaf order -> caller's index

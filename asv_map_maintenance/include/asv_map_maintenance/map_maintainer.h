@@ -33,6 +33,7 @@ struct SweepOutcome {
   DynamicUpdateStats dynamic;
   AddPointsResult added;
   bool index_rebuilt = false;
+  bool extended_unregistered = false;  // rejected for low overlap, merged at the prior pose
   /// Pose of base_link in map: registration correction applied to the prior (prior if rejected).
   Eigen::Isometry3d corrected_pose = Eigen::Isometry3d::Identity();
 };

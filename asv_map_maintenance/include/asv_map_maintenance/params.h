@@ -64,6 +64,10 @@ struct DynamicParams {
 /// Map bookkeeping.
 struct MapParams {
   double new_point_distance_m = 0.1;          // [m] reading points farther from the map are added
+  bool extend_unexplored = true;              // a sweep rejected only for low overlap (unmapped
+                                              //     shore) is merged at the prior pose
+  std::int64_t bootstrap_points = 2000;       // [-] while the map is smaller, sweeps are merged at
+                                              //     the prior pose (too little to register against)
   std::int64_t max_points = 5000000;          // [-] points beyond this are refused (counted)
   double rebuild_fraction = 0.1;              // [-] rebuild the search structure when the points
                                               //     added since the last build exceed this fraction

@@ -1,4 +1,4 @@
-#include "cloud_conversion.h"
+#include "asv_map_maintenance/ros/cloud_conversion.h"
 
 #include <cstring>
 

@@ -1,7 +1,7 @@
 #include "map_maintenance_ros.h"
 
 #include "asv_map_maintenance/map_io.h"
-#include "cloud_conversion.h"
+#include "asv_map_maintenance/ros/cloud_conversion.h"
 
 #include <asv_common/strict_config.h>
 #include <nav_msgs/Odometry.h>
