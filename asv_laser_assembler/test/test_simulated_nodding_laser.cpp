@@ -5,7 +5,8 @@
 //  - the shipped calibration is the simulated boat's (mount, optical offset, axis, clocks);
 //  - windy_waves: with ground-truth poses the boathouse walls of every sweep fit planes within
 //    5 cm RMS and the pole (intensity threshold, as in the paper) stands within 0.5 deg;
-//  - drift (the pole experiment): the 2D baseline (position + yaw only) against ground truth,
+//  - pole_drift (the pole experiment, boat drifting 8-15 m from the pole): the 2D baseline
+//  (position + yaw only) against ground truth,
 //    per-sweep line RMS and inclination, through the code and through the pole_experiment
 //    command (odometry from a second bag), plus the MBCF check once an MBCF bag is supplied.
 #include <sys/stat.h>
@@ -45,8 +46,8 @@ const std::string kTruth = "odom:/ground_truth/odometry";
 
 // Windy round trip: the boat passes the pole (t ~ 40-110 s) and the boathouse (t ~ 120 s on).
 constexpr double kWindyDuration = 150.0;  // [s]
-// Drift next to the pole: 2 s half sweeps, >= 40 complete ones plus the partial first.
-constexpr double kDriftDuration = 86.0;  // [s]
+// Drift next to the pole (pole_drift.yaml): 2 s half sweeps, 50 of them, >= 40 seeing the pole.
+constexpr double kDriftDuration = 100.0;  // [s]
 constexpr std::size_t kMinPoleSweeps = 40;
 
 std::string simulate(const std::string& scenario, double duration_s) {
@@ -183,7 +184,7 @@ class SimulatedNoddingLaser : public ::testing::Test {
     return bag;
   }
   static const std::string& driftBag() {
-    static const std::string bag = simulate("drift", kDriftDuration);
+    static const std::string bag = simulate("pole_drift", kDriftDuration);
     return bag;
   }
 };
@@ -194,7 +195,8 @@ TEST_F(SimulatedNoddingLaser, ShippedCalibrationIsTheSimulatedBoats) {
   BagAssemblyOptions shipped;
   loadConfig(kShippedConfig, &shipped);
   const AssemblerConfig& c = shipped.config;
-  for (const char* name : {"windy_waves", "drift"}) {  // the scenarios with the laser on
+  for (const char* name :
+       {"windy_waves", "drift", "pole_drift"}) {  // the scenarios with the laser on
     SCOPED_TRACE(name);
     const asv_simulation::Scenario s =
         asv_simulation::loadScenarioFile(kScenarioDir + "/" + name + ".yaml");
@@ -325,7 +327,7 @@ void addPoleRecords(const std::string& bag, const std::string& name, const std::
 
 PoleExtraction driftExtraction() {
   const asv_simulation::Scenario scenario =
-      asv_simulation::loadScenarioFile(kScenarioDir + "/drift.yaml");
+      asv_simulation::loadScenarioFile(kScenarioDir + "/pole_drift.yaml");
   const asv_simulation::ShoreScene scene(scenario.session);
   PoleExtraction extraction;
   extraction.min_intensity = sceneTruth(scene).pole_threshold;
@@ -342,11 +344,12 @@ void printOutcome(const PoleCheckOutcome& outcome) {
   }
 }
 
-// What the drift scenario supports today (see README "System checks"): the pole leaves the
-// laser's reliable reach after ~60 s of drift and its line RMS is bounded below by the 10 cm
-// pole itself (~3 cm), so the issue's "RMS <= 1/3 of the baseline, >= 40 sweeps" is evaluated and
-// printed, while the asserted criteria are those the simulated data can show.
-constexpr std::size_t kMinDriftPoleSweeps = 15;
+// pole_drift.yaml keeps the pole in reach (9-12 m) for the whole 100 s, so the issue's ">= 40
+// sweeps" is asserted. Its "RMS <= 1/3 of the baseline" is evaluated and printed only: the line
+// RMS is bounded below by the 10 cm pole itself (~3 cm, returns spread across its radius), and
+// the rocking tilts the pole coherently within a sweep instead of scattering it, so even ground
+// truth cannot reach a third of the baseline's RMS (see README "System checks").
+constexpr std::size_t kMinDriftPoleSweeps = kMinPoleSweeps;
 
 TEST_F(SimulatedNoddingLaser, DriftPoleExperimentGroundTruthBeatsThe2dBaseline) {
   const std::string bag = driftBag();
@@ -444,7 +447,7 @@ TEST_F(SimulatedNoddingLaser, PoleExperimentCommandChecksAPoseSourceFromASecondB
 }
 
 // MBCF (asv_estimation) over the drift bag, once a headless estimator run exists:
-//   ASV_POLE_CHECK_BAG=<the scan bag the estimator ran over (simulate_mission drift.yaml)>
+//   ASV_POLE_CHECK_BAG=<the scan bag the estimator ran over (simulate_mission pole_drift.yaml)>
 //   ASV_POLE_CHECK_SOURCE=odom:/mbcf/odometry@<estimator output bag>  (or tum:<file>)
 TEST_F(SimulatedNoddingLaser, DriftPoleExperimentWithAnEstimatedPoseSource) {
   const char* bag_env = std::getenv("ASV_POLE_CHECK_BAG");

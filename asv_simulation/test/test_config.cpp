@@ -43,7 +43,7 @@ const std::string kWindy = test_support::scenarioPath("windy_waves.yaml");
 }  // namespace
 
 TEST(Config, EveryShippedScenarioLoads) {
-  for (const char* name : {"windy_waves.yaml", "calm_day.yaml", "drift.yaml"}) {
+  for (const char* name : {"windy_waves.yaml", "calm_day.yaml", "drift.yaml", "pole_drift.yaml"}) {
     SCOPED_TRACE(name);
     Scenario s;
     ASSERT_NO_THROW(s = test_support::loadShipped(name));
@@ -58,6 +58,11 @@ TEST(Config, EveryShippedScenarioLoads) {
   const Scenario drift = test_support::loadShipped("drift.yaml");
   ASSERT_EQ(drift.mission.size(), 1u);
   EXPECT_EQ(drift.mission[0].type, MissionSegment::Type::kDrift);
+  // The pole experiment: thrusters off for the whole run, laser on.
+  const Scenario pole_drift = test_support::loadShipped("pole_drift.yaml");
+  ASSERT_EQ(pole_drift.mission.size(), 1u);
+  EXPECT_EQ(pole_drift.mission[0].type, MissionSegment::Type::kDrift);
+  EXPECT_TRUE(pole_drift.laser.enabled);
 }
 
 TEST(Config, UnknownKeyStopsLoadingNamingIt) {

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "asv_simulation/frames.h"
+#include "asv_simulation/shore_scene.h"
 #include "asv_simulation/simulator.h"
 #include "test_helpers.h"
 
@@ -103,6 +104,46 @@ TEST(Frames, DriftScenarioRocksAboutFiveDegrees) {
               r.max_abs_roll_deg, r.roll_std_deg, r.max_abs_pitch_deg);
   EXPECT_GT(r.max_abs_roll_deg, 3.5);
   EXPECT_LT(r.max_abs_roll_deg, 8.0);
+}
+
+TEST(Frames, PoleDriftScenarioRocksAboutFiveDegrees) {
+  const RockingStats r = rock("pole_drift.yaml", 120.0);
+  std::printf("pole_drift: max |roll| %.2f deg, roll rms %.2f deg, max |pitch| %.2f deg\n",
+              r.max_abs_roll_deg, r.roll_std_deg, r.max_abs_pitch_deg);
+  EXPECT_GT(r.max_abs_roll_deg, 3.5);
+  EXPECT_LT(r.max_abs_roll_deg, 8.0);
+}
+
+// The point of pole_drift.yaml: with the thrusters off the boat stays in the laser's reach of the
+// scene's reflective pole, bow towards it, for the whole pole experiment (>= 100 s from t = 0).
+TEST(Frames, PoleDriftScenarioStaysInReachOfThePoleFacingIt) {
+  Scenario scenario = test_support::loadShipped("pole_drift.yaml");
+  scenario.laser.enabled = false;  // the laser does not move the boat; keep the test fast
+  const ShoreScene scene(scenario.session);
+  const ShoreScene::Cylinder* pole = nullptr;
+  for (const auto& c : scene.cylinders())
+    if (scene.material(c.material).name == "reflective_pole") pole = &c;
+  ASSERT_NE(pole, nullptr) << "no 'reflective_pole' cylinder in the scene";
+  Simulator simulator(scenario);
+  SampleSink discard;
+  constexpr double kExperimentDuration = 110.0;  // [s]
+  double min_distance_m = 1e9, max_distance_m = 0.0, max_bearing_rad = 0.0;
+  const long steps = std::lround(kExperimentDuration / scenario.integration_step_s);
+  for (long i = 0; i < steps; ++i) {
+    simulator.step(&discard);
+    const VesselState& s = simulator.state();
+    const Eigen::Vector2d to_pole_map = pole->axis_xy - s.position_map_m.head<2>();
+    const double yaw = eulerZyxFromQuaternion(s.orientation_map_base).z();
+    const double bearing = wrapToPi(std::atan2(to_pole_map.y(), to_pole_map.x()) - yaw);
+    min_distance_m = std::min(min_distance_m, to_pole_map.norm());
+    max_distance_m = std::max(max_distance_m, to_pole_map.norm());
+    max_bearing_rad = std::max(max_bearing_rad, std::abs(bearing));
+  }
+  std::printf("pole_drift: CoG %.2f .. %.2f m from the pole, pole within %.1f deg of the bow\n",
+              min_distance_m, max_distance_m, max_bearing_rad * 180.0 / kPi);
+  EXPECT_GE(min_distance_m, 8.0);
+  EXPECT_LE(max_distance_m, 15.0);
+  EXPECT_LT(max_bearing_rad, 30.0 * kPi / 180.0);
 }
 
 TEST(Frames, CalmScenarioStaysNearlyLevel) {
