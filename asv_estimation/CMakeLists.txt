@@ -109,6 +109,25 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_real_data PRIVATE
     ASV_SHARED_DIR_DEFAULT="${CMAKE_CURRENT_SOURCE_DIR}/../../shared")
 
+  # Regression of the paper's figures, driven through EstimatorAdapter like the nodelets:
+  # simulate_mission bags (asv_simulation) and the Husky recording, metrics from asv_evaluation.
+  find_package(asv_evaluation REQUIRED)
+  find_package(tf2_msgs REQUIRED)
+  foreach(_test test_regression_sim test_regression_real)
+    catkin_add_gtest(${_test} test/${_test}.cpp)
+    target_include_directories(${_test} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS}
+      ${rosbag_INCLUDE_DIRS} ${asv_evaluation_INCLUDE_DIRS} ${tf2_msgs_INCLUDE_DIRS})
+    target_link_libraries(${_test} ${PROJECT_NAME}_ros ${asv_evaluation_LIBRARIES}
+      ${rosbag_LIBRARIES} ${catkin_LIBRARIES} ${GTEST_MAIN_LIBRARIES})
+    target_compile_definitions(${_test} PRIVATE
+      ASV_ESTIMATION_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config"
+      ASV_SHARED_DIR_DEFAULT="${CMAKE_CURRENT_SOURCE_DIR}/../../shared")
+  endforeach()
+  # simulate_mission from the shared devel space (ASV_SIMULATE_MISSION overrides; rosrun otherwise).
+  target_compile_definitions(test_regression_sim PRIVATE
+    ASV_SIMULATE_MISSION_DEVEL="${CATKIN_DEVEL_PREFIX}/lib/asv_simulation/simulate_mission"
+    ASV_WINDY_SCENARIO="${CMAKE_CURRENT_SOURCE_DIR}/../asv_simulation/config/scenarios/windy_waves.yaml")
+
   add_rostest_gtest(test_estimators_ros test/estimators.test test/test_estimators_ros.cpp)
   target_include_directories(test_estimators_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_estimators_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES} ${GTEST_LIBRARIES})

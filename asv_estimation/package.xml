@@ -28,7 +28,10 @@
   <depend>geographiclib</depend>
   <depend>proj</depend>
   <build_depend>benchmark</build_depend>
+  <test_depend>asv_evaluation</test_depend>
+  <test_depend>asv_simulation</test_depend>
   <test_depend>rosbag</test_depend>
+  <test_depend>tf2_msgs</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>gtest</test_depend>
