@@ -2,6 +2,7 @@
 #   make demo   install what is missing, build, run the main job on the default mission -> results/
 #   make test   install what is missing, build, lint, run every test (non-zero exit on any failure)
 #   make bench  build and print the benchmark figures
+#   make sanitize / make fuzz  unit tests under ASan+UBSan / libFuzzer targets (fuzz/)
 # The repository root is the catkin source space; build/ and devel/ are outputs (git-ignored).
 SHELL := /bin/bash
 .SHELLFLAGS := -eu -o pipefail -c
@@ -19,7 +20,7 @@ CATKIN_ARGS := --source $(ROOT) --build $(BUILD) -DCATKIN_DEVEL_PREFIX=$(DEVEL) 
 # setup.bash reads unset variables, so -u is off while it runs.
 WITH_ENV := set +u && source $(DEVEL)/setup.bash &&
 
-.PHONY: all deps build lint test demo bench sanitize format clean
+.PHONY: all deps build lint test demo bench sanitize fuzz format clean
 
 all: build
 
@@ -56,6 +57,13 @@ sanitize: deps
 	cd $(SAN_BUILD) && set +u && source $(SAN_DEVEL)/setup.bash && \
 	  ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --output-on-failure -R _gtest_
+
+# libFuzzer targets (fuzz/): the map loader, the strict config loaders, the scan + encoder path.
+FUZZ_SECONDS ?= 60
+fuzz:
+	dpkg-query -W clang libclang-rt-14-dev >/dev/null 2>&1 || \
+	  { apt-get update -q && apt-get install -y -q --no-install-recommends clang libclang-rt-14-dev; }
+	$(ROOT)/fuzz/run_fuzzers.sh $(FUZZ_SECONDS)
 
 format:
 	git ls-files --cached --others --exclude-standard '*.cpp' '*.h' | xargs -r clang-format -i

@@ -8,7 +8,9 @@ echo "lint: catkin_lint"
 # so system dependency keys cannot be resolved here (--resolve-env off is catkin_lint's default).
 catkin_lint --strict -W2 --ignore missing_rosdep_key "$root"
 echo "lint: clang-format"
-mapfile -t files < <(git ls-files --cached --others --exclude-standard '*.cpp' '*.h' 2>/dev/null || find . -name '*.cpp' -o -name '*.h')
+# Files deleted in the work tree but still in the index are skipped.
+mapfile -t files < <({ git ls-files --cached --others --exclude-standard '*.cpp' '*.h' 2>/dev/null ||
+  find . -name '*.cpp' -o -name '*.h'; } | while read -r f; do [ -f "$f" ] && echo "$f"; done)
 if [ ${#files[@]} -gt 0 ]; then
   clang-format --dry-run --Werror "${files[@]}"
 fi

@@ -1,0 +1,26 @@
+cmake_minimum_required(VERSION 3.10)
+project(asv_headless)
+
+set(ASV_HEADLESS_DEPS asv_common asv_estimation asv_evaluation asv_laser_assembler
+  asv_map_maintenance asv_msgs geometry_msgs nav_msgs rosbag roslib sensor_msgs tf2 tf2_msgs)
+find_package(catkin REQUIRED COMPONENTS ${ASV_HEADLESS_DEPS})
+
+catkin_package(CATKIN_DEPENDS ${ASV_HEADLESS_DEPS})
+
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
+
+add_executable(process_bag src/bag_processor.cpp src/process_bag.cpp)
+target_link_libraries(process_bag ${catkin_LIBRARIES})
+add_dependencies(process_bag ${catkin_EXPORTED_TARGETS})
+
+install(TARGETS process_bag RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+catkin_install_python(PROGRAMS scripts/plot_map.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  # End to end on a short simulated mission: every stage's accuracy, and byte-identical reruns.
+  catkin_add_gtest(test_process_bag test/test_process_bag.cpp)
+  target_link_libraries(test_process_bag ${catkin_LIBRARIES} ${GTEST_MAIN_LIBRARIES})
+  target_compile_definitions(test_process_bag PRIVATE
+    PROCESS_BAG_EXECUTABLE="$<TARGET_FILE:process_bag>")
+  add_dependencies(test_process_bag process_bag)
+endif()

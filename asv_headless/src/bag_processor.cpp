@@ -1,0 +1,570 @@
+#include "bag_processor.h"
+
+#include <asv_common/strict_config.h>
+#include <asv_msgs/CompassHeading.h>
+#include <asv_msgs/EncoderAngle.h>
+#include <asv_msgs/ThrusterCommand.h>
+#include <geometry_msgs/PointStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/package.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <sensor_msgs/Imu.h>
+#include <sensor_msgs/LaserScan.h>
+#include <sensor_msgs/NavSatFix.h>
+#include <sys/stat.h>
+#include <tf2/buffer_core.h>
+#include <tf2/exceptions.h>
+#include <tf2_msgs/TFMessage.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <deque>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "asv_estimation/ros/estimator_adapter.h"
+#include "asv_evaluation/file_io.h"
+#include "asv_evaluation/report.h"
+#include "asv_evaluation/ros/conversions.h"
+#include "asv_laser_assembler/assembler_config.h"
+#include "asv_laser_assembler/laser_assembler.h"
+#include "asv_laser_assembler/ros/conversions.h"
+#include "asv_map_maintenance/map_io.h"
+#include "asv_map_maintenance/map_maintainer.h"
+#include "asv_map_maintenance/params.h"
+#include "asv_map_maintenance/ros/cloud_conversion.h"
+
+namespace asv_headless {
+
+namespace ae = asv_evaluation;
+namespace la = asv_laser_assembler;
+namespace mm = asv_map_maintenance;
+
+namespace {
+
+const char* kImuTopic = "/imu/data";
+const char* kGpsTopic = "/gps/fix";
+const char* kCompassTopic = "/compass/heading";
+const char* kThrustTopic = "/thrusters/command";
+const char* kScanTopic = "/laser/scan";
+const char* kEncoderTopic = "/laser/encoder";
+const char* kTruthTopic = "/ground_truth/odometry";
+const char* kPrismTopic = "/ground_truth/prism";
+const char* kTfStaticTopic = "/tf_static";
+
+std::string defaultConfig(const std::string& given, const std::string& package,
+                          const std::string& file) {
+  if (!given.empty()) return given;
+  const std::string share = ros::package::getPath(package);
+  if (share.empty())
+    throw std::runtime_error("package " + package + " not found (source devel/setup.bash)");
+  return share + "/config/" + file;
+}
+
+void makeDirectory(const std::string& path) {
+  if (::mkdir(path.c_str(), 0755) != 0 && errno != EEXIST)
+    throw std::runtime_error(path + ": cannot create folder");
+}
+
+Eigen::Isometry3d isometryOf(const ae::TrajectorySample& s) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = s.attitude.toRotationMatrix();
+  pose.translation() = s.position;
+  return pose;
+}
+
+std::string trajectoryCsv(const ae::Trajectory& trajectory) {
+  std::ostringstream os;
+  os << "t,x,y,z,qx,qy,qz,qw,vx,vy,vz\n" << std::setprecision(17);
+  for (const ae::TrajectorySample& s : trajectory.samples()) {
+    const Eigen::Quaterniond& q = s.attitude;
+    os << s.t << ',' << s.position.x() << ',' << s.position.y() << ',' << s.position.z() << ','
+       << q.x() << ',' << q.y() << ',' << q.z() << ',' << q.w();
+    if (s.has_velocity)
+      os << ',' << s.velocity.x() << ',' << s.velocity.y() << ',' << s.velocity.z() << '\n';
+    else
+      os << ",,,\n";
+  }
+  return os.str();
+}
+
+/// Mountings from the bag's /tf_static (a boat's recording carries them; so do simulator bags).
+class StaticTransforms {
+ public:
+  void add(const tf2_msgs::TFMessage& msg) {
+    for (const geometry_msgs::TransformStamped& t : msg.transforms)
+      core_.setTransform(t, "bag", true);
+  }
+  bool lookup(const std::string& target, const std::string& source, Eigen::Quaterniond* q,
+              Eigen::Vector3d* t, std::string* error) const {
+    try {
+      const geometry_msgs::TransformStamped tf =
+          core_.lookupTransform(target, source, ros::Time(0));
+      *q = Eigen::Quaterniond(tf.transform.rotation.w, tf.transform.rotation.x,
+                              tf.transform.rotation.y, tf.transform.rotation.z);
+      *t = Eigen::Vector3d(tf.transform.translation.x, tf.transform.translation.y,
+                           tf.transform.translation.z);
+      return true;
+    } catch (const tf2::TransformException& e) {
+      if (error) *error = e.what();
+      return false;
+    }
+  }
+
+ private:
+  tf2::BufferCore core_{ros::Duration(1.0e6)};
+};
+
+}  // namespace
+
+void loadProcessConfig(const std::string& path, ProcessOptions* o) {
+  asv_common::StrictConfig c = asv_common::StrictConfig::fromFile(path);
+  o->filters = c.getStringVector("filters");
+  for (const std::string& f : o->filters)
+    if (f != "ic" && f != "mb3d" && f != "mbcf")
+      c.addError("filters", "unknown filter '" + f + "'");
+  o->pose_source = c.getString("pose_source", {"ic", "mb3d", "mbcf"});
+  o->ic_config = c.getString("estimator_configs.ic");
+  o->mb3d_config = c.getString("estimator_configs.mb3d");
+  o->mbcf_config = c.getString("estimator_configs.mbcf");
+  o->laser_enabled = c.getBool("laser.enabled");
+  o->assembler_config = c.getString("laser.config");
+  o->scan_pose_margin_s = c.getDouble("laser.scan_pose_margin_s", 0.0, 5.0);
+  o->map_enabled = c.getBool("map.enabled");
+  o->map_config = c.getString("map.config");
+  o->truth_source = c.getString("evaluation.truth", {"odometry", "prism", "none"});
+  const std::vector<double> lever = c.getDoubleVector("evaluation.prism_lever_arm", 3, -10.0, 10.0);
+  if (lever.size() == 3) o->prism_lever_arm = Eigen::Vector3d(lever[0], lever[1], lever[2]);
+  o->discontinuity_period_s = c.getDouble("evaluation.discontinuity_period_s", 0.0, 10.0);
+  o->write_bag = c.getBool("output.write_bag");
+  o->bag_sweeps = c.getBool("output.bag_sweeps");
+  bool source_selected = false;
+  for (const std::string& f : o->filters) source_selected = source_selected || f == o->pose_source;
+  if (!source_selected && !o->filters.empty())
+    c.addError("pose_source", "'" + o->pose_source + "' is not among the selected filters");
+  if (o->map_enabled && !o->laser_enabled)
+    c.addError("map.enabled", "the map needs the laser (laser.enabled: true)");
+  c.finish();
+}
+
+BagProcessor::BagProcessor(ProcessOptions options) : options_(std::move(options)) {}
+
+ProcessSummary BagProcessor::run() {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const ProcessOptions& o = options_;
+
+  rosbag::Bag input;
+  try {
+    input.open(o.input_bag, rosbag::bagmode::Read);
+  } catch (const rosbag::BagException& e) {
+    throw std::runtime_error("cannot read bag " + o.input_bag + ": " + e.what());
+  }
+
+  // ---- What the bag holds, and refusal of what it cannot be processed without.
+  std::set<std::string> topics;
+  {
+    rosbag::View all(input);
+    for (const rosbag::ConnectionInfo* c : all.getConnections()) topics.insert(c->topic);
+  }
+  auto require = [&](const char* topic, const std::string& why) {
+    if (!topics.count(topic))
+      throw std::runtime_error(o.input_bag + " has no " + topic + " messages (" + why + ")");
+  };
+  require(kImuTopic, "every estimator predicts with the IMU");
+  require(kGpsTopic, "every estimator needs GPS");
+  require(kCompassTopic, "every estimator needs the compass heading");
+  for (const std::string& f : o.filters)
+    if (f != "ic") require(kThrustTopic, f + " needs thruster commands; or drop it from filters");
+  if (o.laser_enabled) {
+    require(kScanTopic, "laser.enabled is true; set it false to process without the laser");
+    require(kEncoderTopic, "laser.enabled is true; set it false to process without the laser");
+  }
+  require(kTfStaticTopic, "sensor mountings come from /tf_static");
+
+  StaticTransforms tf_static;
+  {
+    rosbag::View view(input, rosbag::TopicQuery(std::vector<std::string>{kTfStaticTopic}));
+    for (const rosbag::MessageInstance& m : view)
+      if (auto t = m.instantiate<tf2_msgs::TFMessage>()) tf_static.add(*t);
+  }
+  auto lookup = [&tf_static](const std::string& base, const std::string& frame,
+                             Eigen::Quaterniond* q, Eigen::Vector3d* t, std::string* error) {
+    return tf_static.lookup(base, frame, q, t, error);
+  };
+
+  // ---- The estimators, exactly as the nodelets build them.
+  struct Filter {
+    std::string name;
+    std::unique_ptr<asv_estimation::EstimatorAdapter> adapter;
+    ae::Trajectory trajectory;
+    std::size_t odometry_count = 0;
+  };
+  std::vector<Filter> filters;
+  Filter* pose_source = nullptr;
+  for (const std::string& name : o.filters) {
+    const std::string given =
+        name == "ic" ? o.ic_config : (name == "mb3d" ? o.mb3d_config : o.mbcf_config);
+    Filter f;
+    f.name = name;
+    f.adapter.reset(new asv_estimation::EstimatorAdapter(
+        name, defaultConfig(given, "asv_estimation", name + ".yaml"), lookup));
+    f.trajectory = ae::Trajectory(name);
+    filters.push_back(std::move(f));
+  }
+  for (Filter& f : filters)
+    if (f.name == o.pose_source) pose_source = &f;
+  if (filters.empty()) throw std::runtime_error("no filter selected (filters is empty)");
+
+  // ---- Laser assembler and map, from their shipped configurations.
+  std::unique_ptr<la::LaserAssembler> assembler;
+  la::NodeOptions laser_frames;
+  if (o.laser_enabled) {
+    asv_common::StrictConfig c = asv_common::StrictConfig::fromFile(
+        defaultConfig(o.assembler_config, "asv_laser_assembler", "assembler.yaml"));
+    const la::AssemblerConfig config = la::readAssemblerConfig(&c);
+    laser_frames = la::readNodeOptions(&c);
+    c.finish();
+    assembler.reset(new la::LaserAssembler(config));
+    if (laser_frames.mount_from_tf) {
+      Eigen::Quaterniond q;
+      Eigen::Vector3d t;
+      std::string error;
+      if (!tf_static.lookup(laser_frames.base_frame, laser_frames.mount_frame, &q, &t, &error))
+        throw std::runtime_error("/tf_static of " + o.input_bag + " has no " +
+                                 laser_frames.base_frame + " -> " + laser_frames.mount_frame +
+                                 " (the laser mounting): " + error);
+      Eigen::Isometry3d base_to_mount = Eigen::Isometry3d::Identity();
+      base_to_mount.linear() = q.normalized().toRotationMatrix();
+      base_to_mount.translation() = t;
+      assembler->setBaseToMount(base_to_mount);
+    }
+  }
+  std::unique_ptr<mm::MapMaintainer> maintainer;
+  if (o.map_enabled) {
+    asv_common::StrictConfig c = asv_common::StrictConfig::fromFile(
+        defaultConfig(o.map_config, "asv_map_maintenance", "map_maintenance.yaml"));
+    const mm::MapMaintenanceParams params = mm::readParams(&c);
+    mm::readNodeParams(&c);  // the node's keys are valid here too, but unused without a node
+    c.finish();
+    maintainer.reset(new mm::MapMaintainer(params));
+    if (!o.previous_map.empty()) maintainer->loadMap(o.previous_map);  // throws naming the file
+  }
+
+  // ---- Outputs.
+  makeDirectory(o.output_dir);
+  makeDirectory(o.output_dir + "/trajectories");
+  const std::string bag_path = o.output_dir + "/output.bag";
+  const std::string bag_tmp = bag_path + ".partial";
+  rosbag::Bag output;
+  if (o.write_bag) output.open(bag_tmp, rosbag::bagmode::Write);
+
+  ae::Trajectory truth_odometry("ground_truth"), prism("prism"), gps("gps");
+  std::deque<sensor_msgs::LaserScan::ConstPtr> pending_scans;
+  double newest_pose_time = -std::numeric_limits<double>::infinity();
+  std::size_t sweeps = 0, sweep_points = 0, registrations_accepted = 0, registrations_rejected = 0,
+              sweeps_refused = 0, sweeps_extending = 0;
+  std::map<std::string, std::size_t> rejection_reasons;
+  std::vector<double> icp_correction_m;
+
+  auto processSweeps = [&]() {
+    for (la::Sweep& sweep : assembler->takeSweeps()) {
+      ++sweeps;
+      sweep_points += sweep.points.size();
+      const sensor_msgs::PointCloud2Ptr cloud = la::toPointCloud2(sweep, laser_frames.fixed_frame);
+      if (o.write_bag && o.bag_sweeps) output.write("/laser/sweep", cloud->header.stamp, *cloud);
+      if (!maintainer) continue;
+      mm::Sweep map_sweep;
+      std::string error;
+      ae::TrajectorySample prior;
+      if (!mm::sweepFromCloud(*cloud, &map_sweep, &error) ||
+          !pose_source->trajectory.interpolate(map_sweep.stamp_s, 0.5, &prior)) {
+        ++sweeps_refused;
+        continue;
+      }
+      const mm::SweepOutcome out =
+          maintainer->processSweep(std::move(map_sweep), isometryOf(prior));
+      if (!out.processed) {
+        ++sweeps_refused;
+        ++rejection_reasons["refused: " + out.error];
+        continue;
+      }
+      if (out.map_initialised) continue;
+      if (!out.registration.accepted) {
+        ++registrations_rejected;
+        if (out.extended_unregistered) ++sweeps_extending;
+        ++rejection_reasons[out.registration.reason.substr(0, out.registration.reason.find(':'))];
+        continue;
+      }
+      ++registrations_accepted;
+      icp_correction_m.push_back(out.registration.correction_translation_m);
+      if (o.write_bag) {
+        nav_msgs::Odometry icp;
+        icp.header.stamp = cloud->header.stamp;
+        icp.header.frame_id = laser_frames.fixed_frame;
+        icp.child_frame_id = laser_frames.base_frame;
+        const Eigen::Vector3d p = out.corrected_pose.translation();
+        const Eigen::Quaterniond q(out.corrected_pose.linear());
+        icp.pose.pose.position.x = p.x();
+        icp.pose.pose.position.y = p.y();
+        icp.pose.pose.position.z = p.z();
+        icp.pose.pose.orientation.x = q.x();
+        icp.pose.pose.orientation.y = q.y();
+        icp.pose.pose.orientation.z = q.z();
+        icp.pose.pose.orientation.w = q.w();
+        for (int r = 0; r < 6; ++r)
+          for (int k = 0; k < 6; ++k)
+            icp.pose.covariance[6 * r + k] = out.registration.covariance(r, k);
+        output.write("/icp_odom", icp.header.stamp, icp);
+      }
+    }
+  };
+  auto releaseScans = [&](bool all) {
+    if (!assembler) return;
+    while (!pending_scans.empty()) {
+      const sensor_msgs::LaserScan& scan = *pending_scans.front();
+      const double scan_end =
+          scan.header.stamp.toSec() + scan.time_increment * static_cast<double>(scan.ranges.size());
+      if (!all && !(scan_end + o.scan_pose_margin_s <= newest_pose_time)) break;
+      assembler->addScan(la::toScanView(scan));
+      pending_scans.pop_front();
+      processSweeps();
+    }
+  };
+  auto drain = [&](Filter& f) {
+    while (nav_msgs::OdometryPtr odom = f.adapter->takeOdometry()) {
+      ++f.odometry_count;
+      const ae::TrajectorySample s = ae::trajectorySampleFromOdometry(*odom);
+      f.trajectory.append(s);
+      if (o.write_bag) output.write("/" + f.name + "/odometry", odom->header.stamp, *odom);
+      if (&f != pose_source) continue;
+      if (o.write_bag) {
+        tf2_msgs::TFMessage tf;
+        geometry_msgs::TransformStamped t;
+        t.header = odom->header;
+        t.child_frame_id = odom->child_frame_id;
+        t.transform.translation.x = s.position.x();
+        t.transform.translation.y = s.position.y();
+        t.transform.translation.z = s.position.z();
+        t.transform.rotation = odom->pose.pose.orientation;
+        tf.transforms.push_back(t);
+        output.write("/tf", odom->header.stamp, tf);
+      }
+      if (assembler) assembler->addPoseSample(s.t, s.position, s.attitude);
+      newest_pose_time = s.t;
+      releaseScans(false);
+    }
+  };
+
+  // ---- The pass over the bag, in the bag's (record-time) order.
+  rosbag::View view(input);
+  const double bag_start = view.getBeginTime().toSec(), bag_end = view.getEndTime().toSec();
+  const double bag_duration = std::max(1e-9, bag_end - bag_start);
+  auto last_report = std::chrono::steady_clock::now();
+  double last_status_time = -1.0;
+  std::size_t messages = 0;
+  for (const rosbag::MessageInstance& m : view) {
+    ++messages;
+    const std::string& topic = m.getTopic();
+    if (topic == kImuTopic) {
+      if (auto msg = m.instantiate<sensor_msgs::Imu>())
+        for (Filter& f : filters) {
+          f.adapter->onImu(*msg);
+          drain(f);
+        }
+    } else if (topic == kGpsTopic) {
+      if (auto msg = m.instantiate<sensor_msgs::NavSatFix>()) {
+        Eigen::Vector3d enu;
+        if (msg->status.status >= sensor_msgs::NavSatStatus::STATUS_FIX &&
+            filters.front().adapter->worldPosition(*msg, &enu)) {
+          ae::TrajectorySample s;
+          s.t = msg->header.stamp.toSec();
+          s.position = enu;
+          gps.append(s);
+        }
+        for (Filter& f : filters) {
+          f.adapter->onGps(*msg);
+          drain(f);
+        }
+      }
+    } else if (topic == kCompassTopic) {
+      if (auto msg = m.instantiate<asv_msgs::CompassHeading>())
+        for (Filter& f : filters) {
+          f.adapter->onCompass(*msg);
+          drain(f);
+        }
+    } else if (topic == kThrustTopic) {
+      if (auto msg = m.instantiate<asv_msgs::ThrusterCommand>())
+        for (Filter& f : filters) f.adapter->onThrust(*msg);
+    } else if (topic == kEncoderTopic && assembler) {
+      if (auto msg = m.instantiate<asv_msgs::EncoderAngle>())
+        assembler->addEncoderSample(msg->header.stamp.toSec(), msg->angle);
+    } else if (topic == kScanTopic && assembler) {
+      if (auto msg = m.instantiate<sensor_msgs::LaserScan>()) {
+        pending_scans.push_back(msg);
+        releaseScans(false);
+      }
+    } else if (topic == kTruthTopic) {
+      if (auto msg = m.instantiate<nav_msgs::Odometry>()) {
+        truth_odometry.append(ae::trajectorySampleFromOdometry(*msg));
+        if (o.write_bag) output.write(topic, m.getTime(), *msg);
+      }
+    } else if (topic == kPrismTopic) {
+      if (auto msg = m.instantiate<geometry_msgs::PointStamped>()) {
+        ae::TrajectorySample s;
+        s.t = msg->header.stamp.toSec();
+        s.position = Eigen::Vector3d(msg->point.x, msg->point.y, msg->point.z);
+        prism.append(s);
+        if (o.write_bag) output.write(topic, m.getTime(), *msg);
+      }
+    } else if (topic == kTfStaticTopic && o.write_bag) {
+      if (auto msg = m.instantiate<tf2_msgs::TFMessage>()) output.write(topic, m.getTime(), *msg);
+    }
+    const double bag_time = m.getTime().toSec();
+    if (o.write_bag && bag_time - last_status_time >= 1.0) {
+      last_status_time = bag_time;
+      for (Filter& f : filters)
+        output.write("/" + f.name + "/status", m.getTime(), *f.adapter->status(m.getTime()));
+    }
+    if (o.show_progress && messages % 2000 == 0) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last_report > std::chrono::seconds(1)) {
+        last_report = now;
+        const double wall = std::chrono::duration<double>(now - wall_start).count();
+        const double done = (bag_time - bag_start) / bag_duration;
+        const double rate = (bag_time - bag_start) / std::max(1e-9, wall);
+        std::fprintf(stderr,
+                     "\rprocess_bag: %5.1f%%  %.0f/%.0f s of bag  %.1fx real time  %.0f s left ",
+                     100.0 * done, bag_time - bag_start, bag_duration, rate,
+                     (bag_duration - (bag_time - bag_start)) / std::max(1e-9, rate));
+      }
+    }
+  }
+  for (Filter& f : filters) {
+    f.adapter->flush();
+    drain(f);
+  }
+  releaseScans(true);
+  if (assembler) {
+    assembler->flush();
+    processSweeps();
+  }
+  if (o.show_progress) std::fprintf(stderr, "\n");
+
+  // ---- Files.
+  for (const Filter& f : filters) {
+    if (!f.adapter->mounted())
+      throw std::runtime_error(f.name + ": a sensor mounting is missing in /tf_static (" +
+                               f.adapter->lastMountError() + ")");
+    ae::writeTum(o.output_dir + "/trajectories/" + f.name + ".tum", f.trajectory);
+    ae::writeFileAtomically(o.output_dir + "/trajectories/" + f.name + ".csv",
+                            trajectoryCsv(f.trajectory));
+  }
+  if (!gps.empty()) {
+    ae::writeTum(o.output_dir + "/trajectories/gps.tum", gps);
+    ae::writeFileAtomically(o.output_dir + "/trajectories/gps.csv", trajectoryCsv(gps));
+  }
+  ae::Trajectory truth("ground_truth");
+  if (o.truth_source == "odometry") {
+    truth = truth_odometry;
+  } else if (o.truth_source == "prism") {
+    truth = ae::prismToCenterOfGravity(prism, o.prism_lever_arm, &pose_source->trajectory, false,
+                                       ae::AlignmentOptions());
+  }
+  std::ostringstream md;
+  md << std::setprecision(4);
+  md << "# Session " << o.output_dir.substr(o.output_dir.find_last_of('/') + 1) << "\n\n"
+     << "Input: `" << o.input_bag << "`, " << bag_duration << " s, " << messages
+     << " messages.\n\n## Estimators\n\n| filter | odometry messages | IMU/GPS/compass accepted | "
+        "rejected (invalid / out of order / gate) |\n|---|---|---|---|\n";
+  for (const Filter& f : filters) {
+    using asv_estimation::Sensor;
+    const auto& est = f.adapter->filter();
+    std::uint64_t acc = 0, inv = 0, ord = 0, gate = 0;
+    for (Sensor s : {Sensor::kImu, Sensor::kGps, Sensor::kCompass}) {
+      acc += est.counters(s).accepted;
+      inv += est.counters(s).rejected_invalid;
+      ord += est.counters(s).rejected_out_of_order;
+      gate += est.counters(s).rejected_gate;
+    }
+    md << "| " << f.name << " | " << f.odometry_count << " | " << acc << " | " << inv << " / "
+       << ord << " / " << gate << " |\n";
+  }
+  if (!truth.empty()) {
+    std::map<std::string, ae::Trajectory> estimates;
+    for (const Filter& f : filters) estimates.emplace(f.name, f.trajectory);
+    ae::EvaluationOptions eval;
+    eval.discontinuity_period = o.discontinuity_period_s;
+    const ae::EvaluationReport report = ae::evaluate(truth, gps, estimates, eval);
+    ae::writeTum(o.output_dir + "/trajectories/ground_truth.tum", truth);
+    ae::writeFileAtomically(o.output_dir + "/trajectories/ground_truth.csv", trajectoryCsv(truth));
+    ae::writeFileAtomically(o.output_dir + "/metrics.csv", report.toCsv());
+    ae::writeFileAtomically(o.output_dir + "/evaluation.md",
+                            "# Evaluation\n\n" + report.toMarkdown());
+    md << "\n## Against ground truth (" << o.truth_source
+       << ")\n\n| series | median e_pos [m] | "
+          "median e_vel [m/s] | e_vel vs GPS |\n|---|---|---|---|\n";
+    for (const auto& s : report.summaries.at("e_pos")) {
+      md << "| " << s.first << " | " << s.second.median << " | ";
+      const auto& vel = report.summaries.at("e_vel");
+      if (vel.count(s.first)) md << vel.at(s.first).median;
+      md << " | ";
+      const double gain = report.improvementOverGps("e_vel", s.first);
+      if (s.first != "gps" && std::isfinite(gain))
+        md << std::setprecision(3) << 100.0 * gain << "%" << std::setprecision(4);
+      md << " |\n";
+    }
+    md << "\nFull tables: `evaluation.md`; per-sample metrics: `metrics.csv`.\n";
+  }
+  if (assembler) {
+    const la::AssemblerCounters& c = assembler->counters();
+    md << "\n## Laser\n\n"
+       << c.scans_processed << " of " << c.scans_received << " scans assembled into " << sweeps
+       << " sweeps (" << sweep_points << " points); beams dropped: " << c.beams_out_of_range
+       << " out of range, " << c.beams_no_encoder << " without encoder, " << c.beams_no_pose
+       << " without pose.\n";
+  }
+  if (maintainer) {
+    const mm::PointMap& map = maintainer->map();
+    const auto static_idx = map.staticIndices();
+    const auto dynamic_idx = map.dynamicIndices();
+    mm::saveMap(map, o.output_dir + "/map.pcd");
+    mm::saveMap(map, o.output_dir + "/map_static.pcd", &static_idx);
+    mm::saveMap(map, o.output_dir + "/map_dynamic.pcd", &dynamic_idx);
+    md << "\n## Map\n\n"
+       << map.size() << " points (" << static_idx.size() << " static, " << dynamic_idx.size()
+       << " dynamic)"
+       << (o.previous_map.empty() ? ", new map" : ", continued from `" + o.previous_map + "`")
+       << "; registrations: " << registrations_accepted << " accepted, " << registrations_rejected
+       << " rejected (" << sweeps_extending << " of them, on unmapped shore, extended the map at "
+       << "the prior pose), " << sweeps_refused << " sweeps refused";
+    if (!icp_correction_m.empty())
+      md << "; median correction " << ae::quantile(icp_correction_m, 0.5) << " m";
+    md << ".\n";
+    for (const auto& r : rejection_reasons) md << "- " << r.second << " x " << r.first << "\n";
+  }
+  if (o.write_bag) {
+    output.close();
+    if (std::rename(bag_tmp.c_str(), bag_path.c_str()) != 0)
+      throw std::runtime_error(bag_path + ": cannot move the output bag into place");
+  }
+  ae::writeFileAtomically(o.output_dir + "/summary.md", md.str());
+
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  std::ostringstream timing;
+  timing << std::setprecision(3) << "process_bag: " << bag_duration << " s of bag in " << wall
+         << " s (" << bag_duration / wall << "x real time)\n";
+  std::cerr << timing.str();
+  ProcessSummary summary;
+  summary.markdown = md.str();
+  return summary;
+}
+
+}  // namespace asv_headless

@@ -1,0 +1,161 @@
+// End to end: a short simulated windy mission through process_bag, with the accuracy of every stage
+// asserted against the simulated truth, byte-identical reruns, and the refusal of unusable input.
+#include <gtest/gtest.h>
+#include <ros/package.h>
+#include <rosbag/bag.h>
+#include <sensor_msgs/Imu.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "asv_evaluation/statistics.h"
+
+namespace {
+
+const std::string kWork = ::testing::TempDir() + "asv_process_bag_test";
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+int run(const std::string& command) {
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string config() {
+  return ros::package::getPath("launch_files") + "/config/headless.yaml";
+}
+
+// metric -> series -> values, from metrics.csv.
+std::map<std::string, std::map<std::string, std::vector<double>>> readMetrics(
+    const std::string& path) {
+  std::map<std::string, std::map<std::string, std::vector<double>>> m;
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::stringstream row(line);
+    std::string metric, series, t, value;
+    std::getline(row, metric, ',');
+    std::getline(row, series, ',');
+    std::getline(row, t, ',');
+    std::getline(row, value, ',');
+    m[metric][series].push_back(std::stod(value));
+  }
+  return m;
+}
+
+double median(const std::vector<double>& v) {
+  return asv_evaluation::summarize(v).median;
+}
+double rmsDeg(const std::vector<double>& v) {
+  return asv_evaluation::summarize(v).rms * 180.0 / M_PI;
+}
+
+class ProcessBag : public ::testing::Test {
+ protected:
+  static void SetUpTestCase() {
+    ASSERT_EQ(run("rm -rf " + kWork + " && mkdir -p " + kWork), 0);
+    const std::string scenario =
+        ros::package::getPath("asv_simulation") + "/config/scenarios/windy_waves.yaml";
+    ASSERT_EQ(run("rosrun asv_simulation simulate_mission --scenario " + scenario +
+                  " --duration 150 --seed 4 --output " + kWork + "/mission.bag > " + kWork +
+                  "/sim.txt 2>&1"),
+              0)
+        << readFile(kWork + "/sim.txt");
+    for (const char* out : {"/a", "/b"}) {
+      ASSERT_EQ(
+          run(std::string(PROCESS_BAG_EXECUTABLE) + " --quiet --config " + config() + " --input " +
+              kWork + "/mission.bag --output " + kWork + out + " > " + kWork + out + ".txt 2>&1"),
+          0)
+          << readFile(kWork + out + ".txt");
+    }
+  }
+};
+
+TEST_F(ProcessBag, EstimatorsBeatRawGpsAndTrackAttitude) {
+  auto m = readMetrics(kWork + "/a/metrics.csv");
+  const double gps_pos = median(m["e_pos"]["gps"]), gps_vel = median(m["e_vel"]["gps"]);
+  std::printf("GPS: median e_pos %.3f m, e_vel %.3f m/s\n", gps_pos, gps_vel);
+  for (const std::string f : {"ic", "mb3d", "mbcf"}) {
+    const double pos = median(m["e_pos"][f]), vel = median(m["e_vel"][f]);
+    const double roll = rmsDeg(m["e_roll"][f]), pitch = rmsDeg(m["e_pitch"][f]),
+                 yaw = rmsDeg(m["e_yaw"][f]);
+    std::printf(
+        "%-4s: median e_pos %.3f m, e_vel %.3f m/s; RMS roll %.2f, pitch %.2f, yaw %.2f deg\n",
+        f.c_str(), pos, vel, roll, pitch, yaw);
+    ASSERT_GT(m["e_pos"][f].size(), 1000u) << f;
+    EXPECT_LE(pos, 1.05 * gps_pos) << f << ": position no worse than the raw GPS";
+    EXPECT_LE(vel, 0.5 * gps_vel) << f << ": velocity at least 50% below differentiated GPS";
+    EXPECT_LE(roll, 0.75) << f;
+    EXPECT_LE(pitch, 0.75) << f;
+    EXPECT_LE(yaw, 2.0) << f;
+  }
+}
+
+TEST_F(ProcessBag, LaserAndMapStagesProduceARegisteredMap) {
+  const std::string summary = readFile(kWork + "/a/summary.md");
+  std::printf("%s\n", summary.c_str());
+  std::smatch match;
+  ASSERT_TRUE(std::regex_search(summary, match,
+                                std::regex("(\\d+) of (\\d+) scans assembled into (\\d+) sweeps")));
+  EXPECT_EQ(match[1], match[2]) << "every scan is assembled";
+  EXPECT_GE(std::stoi(match[3]), 30) << "150 s of nodding at ~2 s per half-sweep";
+  ASSERT_TRUE(std::regex_search(summary, match, std::regex("(\\d+) points \\((\\d+) static")));
+  EXPECT_GT(std::stoi(match[1]), 5000) << "the map grows along the shore";
+  ASSERT_TRUE(std::regex_search(summary, match,
+                                std::regex("registrations: (\\d+) accepted, (\\d+) rejected")));
+  const int accepted = std::stoi(match[1]), rejected = std::stoi(match[2]);
+  std::printf("registrations: %d accepted, %d rejected\n", accepted, rejected);
+  // Along this stretch many sweeps see one wall or open water (degenerate geometry, rightly
+  // rejected); the registrations that pass must still correct the GPS-driven prior.
+  EXPECT_GE(accepted, 10) << "sweeps register against the map along the mission";
+  ASSERT_TRUE(std::regex_search(summary, match, std::regex("median correction ([0-9.]+) m")));
+  EXPECT_LT(std::stod(match[1]), 1.0) << "corrections stay within the bound of a good prior";
+  EXPECT_NE(readFile(kWork + "/a/map.pcd").find("DATA binary"), std::string::npos);
+}
+
+TEST_F(ProcessBag, SameInputGivesSameOutputBytes) {
+  // summary.md names its output folder, so it is left out.
+  for (const char* file : {"output.bag", "map.pcd", "metrics.csv", "trajectories/mbcf.tum",
+                           "trajectories/ic.tum", "trajectories/gps.tum"}) {
+    const std::string a = readFile(kWork + "/a/" + file), b = readFile(kWork + "/b/" + file);
+    EXPECT_FALSE(a.empty()) << file;
+    EXPECT_TRUE(a == b) << file << " differs between two runs";
+  }
+}
+
+TEST(ProcessBagInput, RefusesABagWithoutGpsNamingTheTopic) {
+  const std::string dir = kWork + "_refuse";
+  ASSERT_EQ(run("rm -rf " + dir + " && mkdir -p " + dir), 0);
+  {
+    rosbag::Bag bag(dir + "/imu_only.bag", rosbag::bagmode::Write);
+    sensor_msgs::Imu imu;
+    imu.header.stamp = ros::Time(100.0);
+    imu.header.frame_id = "imu_link";
+    bag.write("/imu/data", imu.header.stamp, imu);
+  }
+  EXPECT_NE(
+      run(std::string(PROCESS_BAG_EXECUTABLE) + " --quiet --config " + config() + " --input " +
+          dir + "/imu_only.bag --output " + dir + "/out > " + dir + "/log.txt 2>&1"),
+      0);
+  EXPECT_NE(readFile(dir + "/log.txt").find("/gps/fix"), std::string::npos)
+      << readFile(dir + "/log.txt");
+  EXPECT_NE(
+      run(std::string(PROCESS_BAG_EXECUTABLE) + " --quiet --config " + config() + " --input " +
+          dir + "/missing.bag --output " + dir + "/out2 > " + dir + "/log2.txt 2>&1"),
+      0);
+  EXPECT_NE(readFile(dir + "/log2.txt").find("missing.bag"), std::string::npos);
+}
+
+}  // namespace
