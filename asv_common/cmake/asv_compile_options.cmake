@@ -12,6 +12,9 @@ add_compile_options(-Wall -Wextra -Werror)
 # Sanitizer builds (make sanitize) pass ASV_SANITIZE=address,undefined.
 if(ASV_SANITIZE)
   add_compile_options(-fsanitize=${ASV_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # GCC 12 reports false maybe-uninitialized warnings inside std::regex/std::function once the
+  # sanitizers instrument them; they stay warnings here, all others remain errors.
+  add_compile_options(-Wno-error=maybe-uninitialized)
   foreach(_kind EXE SHARED MODULE)
     set(CMAKE_${_kind}_LINKER_FLAGS "${CMAKE_${_kind}_LINKER_FLAGS} -fsanitize=${ASV_SANITIZE}")
   endforeach()
