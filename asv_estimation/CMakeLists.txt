@@ -3,7 +3,7 @@ project(asv_estimation)
 
 set(ASV_ESTIMATION_ROS_DEPS
   asv_msgs diagnostic_msgs diagnostic_updater geometry_msgs nav_msgs nodelet roscpp sensor_msgs
-  tf2 tf2_ros)
+  tf2 tf2_msgs tf2_ros)
 find_package(catkin REQUIRED COMPONENTS asv_common ${ASV_ESTIMATION_ROS_DEPS})
 find_package(Eigen3 REQUIRED)
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
@@ -38,11 +38,12 @@ target_link_libraries(${PROJECT_NAME}_core ${GeographicLib_LIBRARIES} ${PROJ_LIB
   ${asv_common_LIBRARIES})
 
 # ROS wrappers: one instantiation unit per filter, thin nodelet and node shells.
-# EstimatorAdapter (include/asv_estimation/ros/) is exported: the headless bag processor drives
-# the same message-to-estimate code as the nodelets.
+# EstimatorAdapter and StaticMounts (include/asv_estimation/ros/) are exported: the headless bag
+# processor drives the same message-to-estimate code as the nodelets.
 add_library(${PROJECT_NAME}_ros
   src/ros/estimator_adapter.cpp
   src/ros/ros_conversions.cpp
+  src/ros/static_mounts.cpp
   src/ros/wrapper_ic.cpp
   src/ros/wrapper_mb3d.cpp
   src/ros/wrapper_mbcf.cpp
@@ -112,11 +113,10 @@ if(CATKIN_ENABLE_TESTING)
   # Regression of the paper's figures, driven through EstimatorAdapter like the nodelets:
   # simulate_mission bags (asv_simulation) and the Husky recording, metrics from asv_evaluation.
   find_package(asv_evaluation REQUIRED)
-  find_package(tf2_msgs REQUIRED)
   foreach(_test test_regression_sim test_regression_real)
     catkin_add_gtest(${_test} test/${_test}.cpp)
     target_include_directories(${_test} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS}
-      ${rosbag_INCLUDE_DIRS} ${asv_evaluation_INCLUDE_DIRS} ${tf2_msgs_INCLUDE_DIRS})
+      ${rosbag_INCLUDE_DIRS} ${asv_evaluation_INCLUDE_DIRS})
     target_link_libraries(${_test} ${PROJECT_NAME}_ros ${asv_evaluation_LIBRARIES}
       ${rosbag_LIBRARIES} ${catkin_LIBRARIES} ${GTEST_MAIN_LIBRARIES})
     target_compile_definitions(${_test} PRIVATE

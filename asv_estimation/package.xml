@@ -23,6 +23,7 @@
   <depend>diagnostic_msgs</depend>
   <depend>diagnostic_updater</depend>
   <depend>tf2</depend>
+  <depend>tf2_msgs</depend>
   <depend>tf2_ros</depend>
   <depend>eigen</depend>
   <depend>geographiclib</depend>
@@ -31,7 +32,6 @@
   <test_depend>asv_evaluation</test_depend>
   <test_depend>asv_simulation</test_depend>
   <test_depend>rosbag</test_depend>
-  <test_depend>tf2_msgs</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>gtest</test_depend>

@@ -103,7 +103,7 @@ TEST(RegressionReal, HuskyIcFollowsGpsSmoothlyWithoutPilingUpRejections) {
   rosbag::Bag bag(path);
   rosbag::View view(bag, rosbag::TopicQuery(std::vector<std::string>{"/imu/data", "/fix"}));
 
-  test::StaticMounts mounts;
+  StaticMounts mounts;
   mounts.add(staticTransform("imu_link", 0.0, -0.3, 0.52, -M_PI / 2.0, 0.0, M_PI / 2.0));
   mounts.add(staticTransform("gps", 0.0, 0.0, 0.0, 0.0, 0.0, 0.0));
   mounts.add(staticTransform("compass_link", 0.0, 0.0, 0.0, 0.0, 0.0, 0.0));

@@ -82,7 +82,7 @@ bool runSeed(int seed, const std::string& scenario, SeedResult* result, std::str
     return false;
   }
   rosbag::Bag bag(bag_path);
-  test::StaticMounts mounts;
+  StaticMounts mounts;
   {
     rosbag::View tf_view(bag, rosbag::TopicQuery(std::vector<std::string>{"/tf_static"}));
     for (const rosbag::MessageInstance& m : tf_view)

@@ -41,6 +41,21 @@ void writeTum(const std::string& path, const Trajectory& trajectory) {
   writeFileAtomically(path, toTum(trajectory));
 }
 
+std::string toTrajectoryCsv(const Trajectory& trajectory) {
+  std::ostringstream os;
+  os << "t,x,y,z,qx,qy,qz,qw,vx,vy,vz\n" << std::setprecision(17);
+  for (const TrajectorySample& s : trajectory.samples()) {
+    const Eigen::Quaterniond& q = s.attitude;
+    os << s.t << ',' << s.position.x() << ',' << s.position.y() << ',' << s.position.z() << ','
+       << q.x() << ',' << q.y() << ',' << q.z() << ',' << q.w();
+    if (s.has_velocity)
+      os << ',' << s.velocity.x() << ',' << s.velocity.y() << ',' << s.velocity.z() << '\n';
+    else
+      os << ",,,\n";
+  }
+  return os.str();
+}
+
 Trajectory parseTum(const std::string& text, const std::string& source_name) {
   Trajectory trajectory(source_name);
   std::istringstream in(text);

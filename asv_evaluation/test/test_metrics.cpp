@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "asv_evaluation/file_io.h"
 #include "asv_evaluation/metrics.h"
@@ -156,6 +158,37 @@ TEST(FileIo, TumRoundTripAndMalformedLines) {
   EXPECT_THROW(parseTum("1 0 0 0 0 0 0 1\n0.5 0 0 0 0 0 0 1\n", "disorder.tum"),
                std::runtime_error);
   EXPECT_THROW(parseTum("1 0 0 0 0 0 0 1 9\n", "long.tum"), std::runtime_error);
+}
+
+TEST(FileIo, TrajectoryCsvHasOneFullPrecisionRowPerSampleAndEmptyMissingVelocity) {
+  Trajectory tr("csv");
+  TrajectorySample a;
+  a.t = 1.25;
+  a.position = Eigen::Vector3d(0.1, -2.0, 3.0);
+  a.attitude = Eigen::Quaterniond(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()));
+  a.has_attitude = true;
+  a.velocity = Eigen::Vector3d(1.0, 0.0, -0.5);
+  a.has_velocity = true;
+  TrajectorySample b = a;
+  b.t = 2.5;
+  b.has_velocity = false;
+  tr.append(a);
+  tr.append(b);
+  std::istringstream csv(toTrajectoryCsv(tr));
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(csv, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[0], "t,x,y,z,qx,qy,qz,qw,vx,vy,vz");
+  std::vector<double> row;
+  std::istringstream first(lines[1]);
+  for (std::string cell; std::getline(first, cell, ',');) row.push_back(std::stod(cell));
+  ASSERT_EQ(row.size(), 11u);
+  EXPECT_EQ(row[0], 1.25);
+  EXPECT_EQ(row[1], 0.1);  // 17 significant digits round-trip a double exactly
+  EXPECT_EQ(row[6], tr.samples()[0].attitude.z());
+  EXPECT_EQ(row[7], tr.samples()[0].attitude.w());
+  EXPECT_EQ(row[10], -0.5);
+  EXPECT_EQ(lines[2].substr(lines[2].size() - 3), ",,,");
 }
 
 TEST(FileIo, AtomicWriteReplacesWholeFile) {

@@ -13,8 +13,6 @@
 #include <sensor_msgs/LaserScan.h>
 #include <sensor_msgs/NavSatFix.h>
 #include <sys/stat.h>
-#include <tf2/buffer_core.h>
-#include <tf2/exceptions.h>
 #include <tf2_msgs/TFMessage.h>
 
 #include <chrono>
@@ -30,6 +28,7 @@
 #include <stdexcept>
 
 #include "asv_estimation/ros/estimator_adapter.h"
+#include "asv_estimation/ros/static_mounts.h"
 #include "asv_evaluation/file_io.h"
 #include "asv_evaluation/report.h"
 #include "asv_evaluation/ros/conversions.h"
@@ -79,48 +78,6 @@ Eigen::Isometry3d isometryOf(const ae::TrajectorySample& s) {
   pose.translation() = s.position;
   return pose;
 }
-
-std::string trajectoryCsv(const ae::Trajectory& trajectory) {
-  std::ostringstream os;
-  os << "t,x,y,z,qx,qy,qz,qw,vx,vy,vz\n" << std::setprecision(17);
-  for (const ae::TrajectorySample& s : trajectory.samples()) {
-    const Eigen::Quaterniond& q = s.attitude;
-    os << s.t << ',' << s.position.x() << ',' << s.position.y() << ',' << s.position.z() << ','
-       << q.x() << ',' << q.y() << ',' << q.z() << ',' << q.w();
-    if (s.has_velocity)
-      os << ',' << s.velocity.x() << ',' << s.velocity.y() << ',' << s.velocity.z() << '\n';
-    else
-      os << ",,,\n";
-  }
-  return os.str();
-}
-
-/// Mountings from the bag's /tf_static (a boat's recording carries them; so do simulator bags).
-class StaticTransforms {
- public:
-  void add(const tf2_msgs::TFMessage& msg) {
-    for (const geometry_msgs::TransformStamped& t : msg.transforms)
-      core_.setTransform(t, "bag", true);
-  }
-  bool lookup(const std::string& target, const std::string& source, Eigen::Quaterniond* q,
-              Eigen::Vector3d* t, std::string* error) const {
-    try {
-      const geometry_msgs::TransformStamped tf =
-          core_.lookupTransform(target, source, ros::Time(0));
-      *q = Eigen::Quaterniond(tf.transform.rotation.w, tf.transform.rotation.x,
-                              tf.transform.rotation.y, tf.transform.rotation.z);
-      *t = Eigen::Vector3d(tf.transform.translation.x, tf.transform.translation.y,
-                           tf.transform.translation.z);
-      return true;
-    } catch (const tf2::TransformException& e) {
-      if (error) *error = e.what();
-      return false;
-    }
-  }
-
- private:
-  tf2::BufferCore core_{ros::Duration(1.0e6)};
-};
 
 }  // namespace
 
@@ -188,16 +145,13 @@ ProcessSummary BagProcessor::run() {
   }
   require(kTfStaticTopic, "sensor mountings come from /tf_static");
 
-  StaticTransforms tf_static;
+  asv_estimation::StaticMounts tf_static;
   {
     rosbag::View view(input, rosbag::TopicQuery(std::vector<std::string>{kTfStaticTopic}));
     for (const rosbag::MessageInstance& m : view)
       if (auto t = m.instantiate<tf2_msgs::TFMessage>()) tf_static.add(*t);
   }
-  auto lookup = [&tf_static](const std::string& base, const std::string& frame,
-                             Eigen::Quaterniond* q, Eigen::Vector3d* t, std::string* error) {
-    return tf_static.lookup(base, frame, q, t, error);
-  };
+  const asv_estimation::EstimatorAdapter::MountLookup lookup = tf_static.asLookup();
 
   // ---- The estimators, exactly as the nodelets build them.
   struct Filter {
@@ -464,11 +418,11 @@ ProcessSummary BagProcessor::run() {
                                f.adapter->lastMountError() + ")");
     ae::writeTum(o.output_dir + "/trajectories/" + f.name + ".tum", f.trajectory);
     ae::writeFileAtomically(o.output_dir + "/trajectories/" + f.name + ".csv",
-                            trajectoryCsv(f.trajectory));
+                            ae::toTrajectoryCsv(f.trajectory));
   }
   if (!gps.empty()) {
     ae::writeTum(o.output_dir + "/trajectories/gps.tum", gps);
-    ae::writeFileAtomically(o.output_dir + "/trajectories/gps.csv", trajectoryCsv(gps));
+    ae::writeFileAtomically(o.output_dir + "/trajectories/gps.csv", ae::toTrajectoryCsv(gps));
   }
   ae::Trajectory truth("ground_truth");
   if (o.truth_source == "odometry") {
@@ -503,7 +457,8 @@ ProcessSummary BagProcessor::run() {
     eval.discontinuity_period = o.discontinuity_period_s;
     const ae::EvaluationReport report = ae::evaluate(truth, gps, estimates, eval);
     ae::writeTum(o.output_dir + "/trajectories/ground_truth.tum", truth);
-    ae::writeFileAtomically(o.output_dir + "/trajectories/ground_truth.csv", trajectoryCsv(truth));
+    ae::writeFileAtomically(o.output_dir + "/trajectories/ground_truth.csv",
+                            ae::toTrajectoryCsv(truth));
     ae::writeFileAtomically(o.output_dir + "/metrics.csv", report.toCsv());
     ae::writeFileAtomically(o.output_dir + "/evaluation.md",
                             "# Evaluation\n\n" + report.toMarkdown());

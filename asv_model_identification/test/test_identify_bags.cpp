@@ -8,9 +8,10 @@
 
 #include <asv_common/strict_config.h>
 #include <asv_estimation/frames.h>
-#include <asv_estimation/geodesy.h>
-#include <asv_estimation/mb3d_filter.h>
+#include <asv_estimation/ros/estimator_adapter.h>
+#include <asv_estimation/ros/static_mounts.h>
 #include <asv_evaluation/metrics.h>
+#include <asv_evaluation/ros/conversions.h>
 #include <asv_evaluation/statistics.h>
 #include <asv_evaluation/trajectory.h>
 #include <asv_msgs/CompassHeading.h>
@@ -28,9 +29,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <map>
 #include <memory>
-#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -160,122 +159,50 @@ TEST(IdentifyBags, LinearBoatParametersAreRecoveredWithinTenPercent) {
   }
 }
 
-struct Mounts {
-  Eigen::Quaterniond q_base_imu = Eigen::Quaterniond::Identity();
-  Eigen::Vector3d gps_lever_flu = Eigen::Vector3d::Zero();
-  double compass_yaw_flu = 0.0;
-};
-
-Mounts readMounts(rosbag::Bag& bag) {
-  Mounts m;
-  rosbag::View view(bag, rosbag::TopicQuery("/tf_static"));
-  for (const rosbag::MessageInstance& msg : view) {
-    const tf2_msgs::TFMessage::ConstPtr tf = msg.instantiate<tf2_msgs::TFMessage>();
-    if (!tf) continue;
-    for (const geometry_msgs::TransformStamped& t : tf->transforms) {
-      const Eigen::Quaterniond q(t.transform.rotation.w, t.transform.rotation.x,
-                                 t.transform.rotation.y, t.transform.rotation.z);
-      const Eigen::Vector3d p(t.transform.translation.x, t.transform.translation.y,
-                              t.transform.translation.z);
-      if (t.child_frame_id == "imu_link") m.q_base_imu = q;
-      if (t.child_frame_id == "gps_antenna") m.gps_lever_flu = p;
-      if (t.child_frame_id == "compass_link") {
-        const Eigen::Matrix3d r = q.toRotationMatrix();
-        m.compass_yaw_flu = std::atan2(r(1, 0), r(0, 0));
-      }
-    }
-  }
-  return m;
-}
-
-/// MB3D over the bag. The messages are converted as asv_estimation/src/ros/ros_conversions.cpp
-/// does, with the same exported frames.h / geodesy.h functions: that ROS library is not exported
-/// by asv_estimation's catkin_package, so it cannot be linked from here.
+/// MB3D over the bag through asv_estimation::EstimatorAdapter, the code path of the nodelets and
+/// of process_bag: the shipped mb3d.yaml with `model` as its model section, mountings from the
+/// bag's /tf_static.
 struct FilterRun {
   asv_evaluation::Trajectory estimate{"mb3d"};
   asv_evaluation::Trajectory truth{"truth"};
 };
 
-FilterRun runMb3d(const std::string& bag_path, const asv_estimation::BoatModelParams& model) {
+FilterRun runMb3d(const std::string& bag_path, const asv_estimation::BoatModelParams& model,
+                  const std::string& config_name) {
+  const std::string config = tempDir() + "/" + config_name + ".yaml";
+  writeFileAtomically(
+      config, replaceModelSection(readFile(std::string(ASV_ESTIMATION_CONFIG_DIR) + "/mb3d.yaml"),
+                                  modelSectionYaml(model, "model under test")));
   rosbag::Bag bag;
   bag.open(bag_path, rosbag::bagmode::Read);
-  const Mounts mounts = readMounts(bag);
-  asv_estimation::Mb3dParams params;
-  params.model = model;
-  asv_estimation::Mb3dFilter filter(params);
-  filter.setGpsLeverArm(frames::frdFromFlu(mounts.gps_lever_flu));
-  asv_estimation::GeodeticConverter converter(asv_estimation::GeodeticConverter::Frame::kLocalEnu,
-                                              asv_estimation::GeodeticDatum());
-  std::vector<std::string> names;
-  for (const auto& t : model.thrusters) names.push_back(t.name);
+  asv_estimation::StaticMounts mounts;
+  for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery("/tf_static")))
+    if (const auto tf = m.instantiate<tf2_msgs::TFMessage>()) mounts.add(*tf);
+  asv_estimation::EstimatorAdapter adapter("mb3d", config, mounts.asLookup());
   FilterRun run;
-  double last_stamp = -1.0;
+  auto drain = [&]() {
+    while (const nav_msgs::OdometryPtr odom = adapter.takeOdometry())
+      run.estimate.append(asv_evaluation::trajectorySampleFromOdometry(*odom));
+  };
   rosbag::View view(bag, rosbag::TopicQuery(std::vector<std::string>{
                              "/imu/data", "/gps/fix", "/compass/heading", "/thrusters/command",
                              "/ground_truth/odometry"}));
   for (const rosbag::MessageInstance& m : view) {
     if (const auto imu = m.instantiate<sensor_msgs::Imu>()) {
-      asv_estimation::ImuSample s;
-      s.stamp = imu->header.stamp.toSec();
-      s.angular_velocity_frd = frames::frdFromFlu(
-          mounts.q_base_imu * Eigen::Vector3d(imu->angular_velocity.x, imu->angular_velocity.y,
-                                              imu->angular_velocity.z));
-      s.specific_force_frd =
-          frames::frdFromFlu(mounts.q_base_imu * Eigen::Vector3d(imu->linear_acceleration.x,
-                                                                 imu->linear_acceleration.y,
-                                                                 imu->linear_acceleration.z));
-      filter.addImu(s);
+      EXPECT_TRUE(adapter.onImu(*imu)) << adapter.lastMountError();
     } else if (const auto gps = m.instantiate<sensor_msgs::NavSatFix>()) {
-      asv_estimation::GpsSample s;
-      s.stamp = gps->header.stamp.toSec();
-      s.has_fix = gps->status.status >= sensor_msgs::NavSatStatus::STATUS_FIX;
-      Eigen::Vector3d enu;
-      if (!converter.toWorld(gps->latitude, gps->longitude, gps->altitude, &enu)) continue;
-      s.antenna_position_ned = frames::nedFromEnu(enu);
-      Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-      for (int i = 0; i < 3; ++i) cov(i, i) = gps->position_covariance[4 * i];
-      s.covariance_ned = frames::nedCovarianceFromEnu(cov);
-      filter.addGps(s);
+      EXPECT_TRUE(adapter.onGps(*gps)) << adapter.lastMountError();
     } else if (const auto compass = m.instantiate<asv_msgs::CompassHeading>()) {
-      asv_estimation::CompassSample s;
-      s.stamp = compass->header.stamp.toSec();
-      s.heading = frames::bodyHeadingFromCompass(compass->heading, mounts.compass_yaw_flu);
-      s.variance = compass->variance;
-      filter.addCompass(s);
+      EXPECT_TRUE(adapter.onCompass(*compass)) << adapter.lastMountError();
     } else if (const auto cmd = m.instantiate<asv_msgs::ThrusterCommand>()) {
-      asv_estimation::ThrustSample s;
-      s.stamp = cmd->header.stamp.toSec();
-      for (const std::string& n : names) {
-        for (std::size_t j = 0; j < cmd->names.size() && j < cmd->thrust.size(); ++j) {
-          if (cmd->names[j] == n) s.thrust.push_back(cmd->thrust[j]);
-        }
-      }
-      filter.addThrust(s);
+      adapter.onThrust(*cmd);
     } else if (const auto odom = m.instantiate<nav_msgs::Odometry>()) {
-      asv_evaluation::TrajectorySample t;
-      t.t = odom->header.stamp.toSec();
-      t.position = Eigen::Vector3d(odom->pose.pose.position.x, odom->pose.pose.position.y,
-                                   odom->pose.pose.position.z);
-      t.attitude = Eigen::Quaterniond(odom->pose.pose.orientation.w, odom->pose.pose.orientation.x,
-                                      odom->pose.pose.orientation.y, odom->pose.pose.orientation.z);
-      t.velocity =
-          t.attitude * Eigen::Vector3d(odom->twist.twist.linear.x, odom->twist.twist.linear.y,
-                                       odom->twist.twist.linear.z);
-      t.has_attitude = t.has_velocity = true;
-      run.truth.append(t);
+      run.truth.append(asv_evaluation::trajectorySampleFromOdometry(*odom));
     }
-    if (filter.initialized() && filter.releasedUntil() > last_stamp) {
-      last_stamp = filter.releasedUntil();
-      const frames::EnuOdometry o = frames::toEnu(filter.state());
-      asv_evaluation::TrajectorySample t;
-      t.t = o.stamp;
-      t.position = o.position_enu;
-      t.attitude = o.orientation_enu_flu;
-      t.velocity = o.orientation_enu_flu * o.linear_velocity_flu;
-      t.has_attitude = t.has_velocity = true;
-      run.estimate.append(t);
-    }
+    drain();
   }
+  adapter.flush();
+  drain();
   return run;
 }
 
@@ -310,8 +237,8 @@ TEST(IdentifyBags, FittedModelLowersMb3dVelocityErrorWhenTheDampingIsOneAndAHalf
     std::printf("%-8s true %9.4g Table 1 %9.4g used %9.4g\n", parameterName(i), truth(i),
                 parametersOf(table1)(i), parametersOf(result.model)(i));
   }
-  const double before = medianVelocityError(runMb3d(bag, prior));
-  const double after = medianVelocityError(runMb3d(bag, result.model));
+  const double before = medianVelocityError(runMb3d(bag, prior, "mb3d_table1"));
+  const double after = medianVelocityError(runMb3d(bag, result.model, "mb3d_identified"));
   std::printf("MB3D median velocity error (Eq. 6): Table 1 %.4f m/s, identified %.4f m/s\n", before,
               after);
   EXPECT_LT(after, before);

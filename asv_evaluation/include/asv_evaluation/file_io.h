@@ -18,6 +18,10 @@ void writeFileAtomically(const std::string& path, const std::string& content);
 std::string toTum(const Trajectory& trajectory);
 void writeTum(const std::string& path, const Trajectory& trajectory);
 
+/// CSV with header "t,x,y,z,qx,qy,qz,qw,vx,vy,vz" [s, m, -, m/s]; velocity columns empty for
+/// samples without velocity. Spreadsheet- and pandas-friendly companion of the TUM file.
+std::string toTrajectoryCsv(const Trajectory& trajectory);
+
 /// Parses TUM text; lines starting with '#' are comments. Throws std::runtime_error naming the
 /// source and line on a malformed line. Samples get has_attitude = true, has_velocity = false.
 Trajectory parseTum(const std::string& text, const std::string& source_name);
