@@ -3,6 +3,7 @@
 #   make test   install what is missing, build, lint, run every test (non-zero exit on any failure)
 #   make bench  build and print the benchmark figures
 #   make sanitize / make fuzz  unit tests under ASan+UBSan / libFuzzer targets (fuzz/)
+#   make soak   SOAK_HOURS (default 2) simulated hours through the headless pipeline, memory sampled
 # The repository root is the catkin source space; build/ and devel/ are outputs (git-ignored).
 SHELL := /bin/bash
 .SHELLFLAGS := -eu -o pipefail -c
@@ -20,7 +21,7 @@ CATKIN_ARGS := --source $(ROOT) --build $(BUILD) -DCATKIN_DEVEL_PREFIX=$(DEVEL) 
 # setup.bash reads unset variables, so -u is off while it runs.
 WITH_ENV := set +u && source $(DEVEL)/setup.bash &&
 
-.PHONY: all deps build lint test demo bench sanitize fuzz format clean
+.PHONY: all deps build lint test demo bench soak sanitize fuzz format clean
 
 all: build
 
@@ -44,6 +45,10 @@ demo: build
 
 bench: build
 	$(WITH_ENV) $(ROOT)/tools/run_benchmarks.sh
+
+SOAK_HOURS ?= 2
+soak: build
+	$(WITH_ENV) $(ROOT)/tools/run_soak.sh $(RESULTS)/soak $(SOAK_HOURS)
 
 # Unit tests (gtests) under AddressSanitizer + UndefinedBehaviorSanitizer, in their own build space.
 SAN_BUILD := $(ROOT)/build_sanitize

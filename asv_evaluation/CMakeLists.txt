@@ -1,7 +1,8 @@
 cmake_minimum_required(VERSION 3.10)
 project(asv_evaluation)
 
-find_package(catkin REQUIRED COMPONENTS asv_common geometry_msgs nav_msgs rosbag sensor_msgs)
+find_package(catkin REQUIRED COMPONENTS asv_common geometry_msgs nav_msgs rosbag sensor_msgs
+  tf2_msgs)
 find_package(Eigen3 REQUIRED)
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 find_package(GeographicLib REQUIRED)
@@ -9,7 +10,7 @@ find_package(GeographicLib REQUIRED)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME} ${PROJECT_NAME}_ros
-  CATKIN_DEPENDS geometry_msgs nav_msgs rosbag sensor_msgs
+  CATKIN_DEPENDS geometry_msgs nav_msgs rosbag sensor_msgs tf2_msgs
   DEPENDS EIGEN3
 )
 

@@ -19,6 +19,7 @@
   <depend>nav_msgs</depend>
   <depend>rosbag</depend>
   <depend>sensor_msgs</depend>
+  <depend>tf2_msgs</depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <test_depend>rosunit</test_depend>

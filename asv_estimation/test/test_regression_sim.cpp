@@ -143,6 +143,11 @@ bool runSeed(int seed, const std::string& scenario, SeedResult* result, std::str
     *error = "bag has no ground truth or no GPS";
     return false;
   }
+  // The GPS baseline at base_link, where the truth and the estimates are (see process_bag).
+  Eigen::Quaterniond q_base_antenna;
+  Eigen::Vector3d lever_base;
+  if (!mounts.lookup("base_link", "gps_antenna", &q_base_antenna, &lever_base, error)) return false;
+  gps = ae::mountedPointToBaseLink(gps, lever_base, &truth, true, ae::AlignmentOptions());
   result->report = ae::evaluate(truth, gps, estimates, ae::EvaluationOptions());
   return true;
 }

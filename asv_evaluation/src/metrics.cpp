@@ -108,11 +108,11 @@ AttitudeErrors attitudeErrors(const Trajectory& estimate, const Trajectory& trut
   return errors;
 }
 
-Trajectory prismToCenterOfGravity(const Trajectory& prism, const Eigen::Vector3d& lever_arm,
+Trajectory mountedPointToBaseLink(const Trajectory& point, const Eigen::Vector3d& lever_arm,
                                   const Trajectory* attitude_source, bool use_attitude,
                                   const AlignmentOptions& options) {
-  Trajectory cog(prism.name());
-  for (TrajectorySample s : prism.samples()) {
+  Trajectory cog(point.name());
+  for (TrajectorySample s : point.samples()) {
     Eigen::Vector3d offset = lever_arm;
     if (use_attitude) {
       TrajectorySample att;

@@ -138,8 +138,8 @@ TEST(Metrics, PrismLeverArmCorrection) {
     prism.append(p);
   }
   const Trajectory corrected =
-      prismToCenterOfGravity(prism, lever, &attitude, true, AlignmentOptions());
-  const Trajectory level = prismToCenterOfGravity(prism, lever, nullptr, false, AlignmentOptions());
+      mountedPointToBaseLink(prism, lever, &attitude, true, AlignmentOptions());
+  const Trajectory level = mountedPointToBaseLink(prism, lever, nullptr, false, AlignmentOptions());
   ASSERT_EQ(corrected.samples().size(), prism.samples().size());
   EXPECT_NEAR((corrected.samples()[3].position - cog).norm(), 0.0, 1e-12);
   EXPECT_NEAR((level.samples()[3].position - cog).head<2>().norm(), 1.16 * std::sin(roll), 1e-12);

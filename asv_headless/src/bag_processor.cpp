@@ -220,6 +220,7 @@ ProcessSummary BagProcessor::run() {
   if (o.write_bag) output.open(bag_tmp, rosbag::bagmode::Write);
 
   ae::Trajectory truth_odometry("ground_truth"), prism("prism"), gps("gps");
+  std::string gps_frame;  // frame_id of the first fix: the antenna, mounted per /tf_static
   std::deque<sensor_msgs::LaserScan::ConstPtr> pending_scans;
   double newest_pose_time = -std::numeric_limits<double>::infinity();
   std::size_t sweeps = 0, sweep_points = 0, registrations_accepted = 0, registrations_rejected = 0,
@@ -341,6 +342,7 @@ ProcessSummary BagProcessor::run() {
           s.t = msg->header.stamp.toSec();
           s.position = enu;
           gps.append(s);
+          if (gps_frame.empty()) gps_frame = msg->header.frame_id;
         }
         for (Filter& f : filters) {
           f.adapter->onGps(*msg);
@@ -420,16 +422,32 @@ ProcessSummary BagProcessor::run() {
     ae::writeFileAtomically(o.output_dir + "/trajectories/" + f.name + ".csv",
                             ae::toTrajectoryCsv(f.trajectory));
   }
-  if (!gps.empty()) {
-    ae::writeTum(o.output_dir + "/trajectories/gps.tum", gps);
-    ae::writeFileAtomically(o.output_dir + "/trajectories/gps.csv", ae::toTrajectoryCsv(gps));
-  }
   ae::Trajectory truth("ground_truth");
   if (o.truth_source == "odometry") {
     truth = truth_odometry;
   } else if (o.truth_source == "prism") {
-    truth = ae::prismToCenterOfGravity(prism, o.prism_lever_arm, &pose_source->trajectory, false,
+    truth = ae::mountedPointToBaseLink(prism, o.prism_lever_arm, &pose_source->trajectory, false,
                                        ae::AlignmentOptions());
+  }
+  // The GPS baseline is judged at base_link, where the truth and the estimates are: the antenna
+  // track moved by its mounting with the truth's attitude (a prism truth has none: the pose
+  // source's attitude then). At the antenna it would carry the lever arm as error.
+  if (!gps.empty()) {
+    Eigen::Quaterniond q_base_antenna;
+    Eigen::Vector3d lever_base;
+    std::string error;
+    const std::string base_frame = filters.empty()
+                                       ? std::string("base_link")
+                                       : filters.front().adapter->output().base_frame_id;
+    if (!tf_static.lookup(base_frame, gps_frame, &q_base_antenna, &lever_base, &error))
+      throw std::runtime_error("/tf_static has no mounting of the GPS antenna (" + error + ")");
+    const bool truth_has_attitude = !truth.empty() && truth.samples().front().has_attitude;
+    const ae::Trajectory* attitude =
+        truth_has_attitude ? &truth : (pose_source ? &pose_source->trajectory : nullptr);
+    gps = ae::mountedPointToBaseLink(gps, lever_base, attitude, attitude != nullptr,
+                                     ae::AlignmentOptions());
+    ae::writeTum(o.output_dir + "/trajectories/gps.tum", gps);
+    ae::writeFileAtomically(o.output_dir + "/trajectories/gps.csv", ae::toTrajectoryCsv(gps));
   }
   std::ostringstream md;
   md << std::setprecision(4);

@@ -48,10 +48,14 @@ struct AttitudeErrors {
 AttitudeErrors attitudeErrors(const Trajectory& estimate, const Trajectory& truth,
                               const AlignmentOptions& options);
 
-/// Theodolite prism -> centre of gravity: p_cog = p_prism - R(q) * lever_arm (lever arm in
-/// base_link, the prism sits 1.16 m above the CoG). With use_attitude false the lever arm is
-/// removed as if the boat were level (the paper's second option: the residual is < 0.1 m at 5 deg).
-Trajectory prismToCenterOfGravity(const Trajectory& prism, const Eigen::Vector3d& lever_arm,
+/// A point mounted on the boat -> base_link (the centre of gravity): p_base = p - R(q) * lever_arm,
+/// lever arm in base_link [m]. Used for the theodolite prism (1.16 m above the CoG in the paper)
+/// and for the GPS antenna, so that the baseline is judged at the point the truth and the
+/// estimates describe (left at the antenna, the baseline would carry its lever arm as error).
+/// q comes from `attitude_source` at each stamp (samples without one are left out); with
+/// use_attitude false the lever arm is removed as if the boat were level (the paper's second
+/// option for the prism: the residual is < 0.1 m at 5 deg).
+Trajectory mountedPointToBaseLink(const Trajectory& point, const Eigen::Vector3d& lever_arm,
                                   const Trajectory* attitude_source, bool use_attitude,
                                   const AlignmentOptions& options);
 

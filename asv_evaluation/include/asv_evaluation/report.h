@@ -44,7 +44,8 @@ struct EvaluationReport {
 };
 
 /// `truth` is the centre of gravity in the map frame (prism already corrected, see
-/// prismToCenterOfGravity); `gps` the raw fixes in the same frame (may be empty); `estimates` the
+/// mountedPointToBaseLink); `gps` the fixes in the same frame, moved from the antenna to base_link
+/// with mountedPointToBaseLink (may be empty); `estimates` the
 /// filters by name. Attitude errors are computed where the truth has attitude (simulated truth).
 EvaluationReport evaluate(const Trajectory& truth, const Trajectory& gps,
                           const std::map<std::string, Trajectory>& estimates,

@@ -3,17 +3,20 @@
 //
 //   evaluate --output DIR BAG [BAG ...] [--filters ic,mb3d,mbcf] [--truth odometry|prism]
 //            [--prism-lever-arm X Y Z] [--prism-attitude-from NAME] [--datum LAT LON ALT]
-//            [--discontinuity-period S]
+//            [--discontinuity-period S] [--gps-lever-arm X Y Z]
 //
 // Streams are read by topic (/ground_truth/odometry, /ground_truth/prism, /gps/fix,
 // /<filter>/odometry), aligned by interpolation and written as DIR/trajectories/*.tum,
-// DIR/metrics.csv and DIR/evaluation.md. Figures: plot_evaluation.py DIR.
+// DIR/metrics.csv and DIR/evaluation.md. Figures: plot_evaluation.py DIR. The GPS baseline is
+// judged at base_link: the antenna's mounting comes from the bag's /tf_static (a direct
+// base_link -> antenna transform) unless --gps-lever-arm gives it.
 #include <geometry_msgs/PointStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <sensor_msgs/NavSatFix.h>
 #include <sys/stat.h>
+#include <tf2_msgs/TFMessage.h>
 #include <GeographicLib/LocalCartesian.hpp>
 
 #include <cstdlib>
@@ -40,6 +43,8 @@ struct Arguments {
   std::string prism_attitude_from;                  // filter whose attitude corrects the lever arm
   double datum_lat = 47.32023, datum_lon = 8.553017, datum_alt = 406.0;  // docs/conventions.md
   double discontinuity_period = 0.0;
+  bool gps_lever_arm_given = false;
+  Eigen::Vector3d gps_lever_arm = Eigen::Vector3d::Zero();  // [m] antenna in base_link
 };
 
 [[noreturn]] void usage(const std::string& error) {
@@ -47,7 +52,7 @@ struct Arguments {
             << "usage: evaluate --output DIR BAG [BAG ...] [--filters ic,mb3d,mbcf]\n"
                "         [--truth odometry|prism] [--prism-lever-arm X Y Z]\n"
                "         [--prism-attitude-from FILTER] [--datum LAT LON ALT]\n"
-               "         [--discontinuity-period S]\n";
+               "         [--discontinuity-period S] [--gps-lever-arm X Y Z]\n";
   std::exit(2);
 }
 
@@ -82,6 +87,10 @@ Arguments parse(int argc, char** argv) {
     } else if (arg == "--prism-lever-arm") {
       next(3);
       for (int k = 0; k < 3; ++k) a.prism_lever_arm[k] = number(argv[++i], arg);
+    } else if (arg == "--gps-lever-arm") {
+      next(3);
+      for (int k = 0; k < 3; ++k) a.gps_lever_arm[k] = number(argv[++i], arg);
+      a.gps_lever_arm_given = true;
     } else if (arg == "--prism-attitude-from") {
       next(1);
       a.prism_attitude_from = argv[++i];
@@ -114,6 +123,8 @@ int main(int argc, char** argv) {
   std::map<std::string, ae::Trajectory> estimates;
   for (const std::string& f : args.filters) estimates.emplace(f, ae::Trajectory(f));
   std::size_t gps_without_fix = 0;
+  std::string gps_frame;
+  std::map<std::string, Eigen::Vector3d> base_link_children;  // /tf_static: child -> t_base_child
 
   for (const std::string& path : args.bags) {
     rosbag::Bag bag;
@@ -123,7 +134,8 @@ int main(int argc, char** argv) {
       std::cerr << "evaluate: cannot read bag " << path << ": " << e.what() << "\n";
       return 1;
     }
-    std::vector<std::string> topics{"/ground_truth/odometry", "/ground_truth/prism", "/gps/fix"};
+    std::vector<std::string> topics{"/ground_truth/odometry", "/ground_truth/prism", "/gps/fix",
+                                    "/tf_static"};
     for (const std::string& f : args.filters) topics.push_back("/" + f + "/odometry");
     rosbag::View view(bag, rosbag::TopicQuery(topics));
     for (const rosbag::MessageInstance& m : view) {
@@ -149,7 +161,14 @@ int main(int argc, char** argv) {
           datum.Forward(fix->latitude, fix->longitude, fix->altitude, s.position.x(),
                         s.position.y(), s.position.z());
           gps.append(s);
+          if (gps_frame.empty()) gps_frame = fix->header.frame_id;
         }
+      } else if (topic == "/tf_static") {
+        if (auto tf = m.instantiate<tf2_msgs::TFMessage>())
+          for (const geometry_msgs::TransformStamped& t : tf->transforms)
+            if (t.header.frame_id == "base_link")
+              base_link_children[t.child_frame_id] = Eigen::Vector3d(
+                  t.transform.translation.x, t.transform.translation.y, t.transform.translation.z);
       } else {
         const std::string name = topic.substr(1, topic.find('/', 1) - 1);
         if (auto o = m.instantiate<nav_msgs::Odometry>())
@@ -168,7 +187,7 @@ int main(int argc, char** argv) {
       if (it == estimates.end()) usage("--prism-attitude-from names no evaluated filter");
       attitude = &it->second;
     }
-    truth = ae::prismToCenterOfGravity(prism, args.prism_lever_arm, attitude, attitude != nullptr,
+    truth = ae::mountedPointToBaseLink(prism, args.prism_lever_arm, attitude, attitude != nullptr,
                                        ae::AlignmentOptions());
   }
   if (truth.empty()) {
@@ -185,6 +204,20 @@ int main(int argc, char** argv) {
     } else {
       present.insert(e);
     }
+  }
+
+  // The GPS baseline at base_link, where the truth and the estimates are (at the antenna it would
+  // carry the lever arm as error); the attitude is the truth's when it has one.
+  if (!gps.empty()) {
+    Eigen::Vector3d lever = args.gps_lever_arm;
+    const auto mounted = base_link_children.find(gps_frame);
+    if (!args.gps_lever_arm_given && mounted != base_link_children.end()) lever = mounted->second;
+    if (!args.gps_lever_arm_given && mounted == base_link_children.end())
+      std::cerr << "evaluate: note: no base_link -> '" << gps_frame
+                << "' in /tf_static and no --gps-lever-arm: GPS is judged at the antenna\n";
+    const bool truth_has_attitude = truth.samples().front().has_attitude;
+    gps = ae::mountedPointToBaseLink(gps, lever, truth_has_attitude ? &truth : nullptr,
+                                     truth_has_attitude, ae::AlignmentOptions());
   }
 
   ae::EvaluationOptions options;
