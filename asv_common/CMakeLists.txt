@@ -7,7 +7,7 @@ find_package(yaml-cpp REQUIRED)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES asv_config
-  CFG_EXTRAS asv_compile_options.cmake asv_nodelet_plugins.cmake
+  CFG_EXTRAS asv_compile_options.cmake asv_nodelet_plugins.cmake asv_workspace_programs.cmake
 )
 catkin_add_env_hooks(50.ament_prefix_path SHELLS sh DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/env-hooks)
 

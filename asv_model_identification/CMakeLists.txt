@@ -80,12 +80,7 @@ endif()
 if(CATKIN_ENABLE_TESTING)
   find_package(asv_simulation QUIET)
   find_package(asv_evaluation QUIET)
-  if(TARGET simulate_mission)
-    set(ASV_SIMULATE_MISSION_EXE $<TARGET_FILE:simulate_mission>)
-  elseif(asv_simulation_FOUND)
-    find_program(ASV_SIMULATE_MISSION_EXE simulate_mission
-      PATHS ${asv_simulation_PREFIX}/lib/asv_simulation NO_DEFAULT_PATH)
-  endif()
+  asv_workspace_program(ASV_SIMULATE_MISSION_EXE simulate_mission asv_simulation)
   if(asv_simulation_FOUND AND asv_evaluation_FOUND AND asv_simulation_SOURCE_PREFIX
      AND ASV_SIMULATE_MISSION_EXE)
     find_package(tf2_msgs REQUIRED)
