@@ -2,15 +2,16 @@ cmake_minimum_required(VERSION 3.10)
 project(asv_laser_assembler)
 
 find_package(catkin REQUIRED COMPONENTS
-  asv_common asv_msgs geometry_msgs nav_msgs nodelet pluginlib rosbag roscpp sensor_msgs tf2
-  tf2_msgs tf2_ros)
+  asv_common asv_msgs diagnostic_msgs geometry_msgs nav_msgs nodelet pluginlib rosbag roscpp
+  sensor_msgs tf2 tf2_msgs tf2_ros)
 find_package(Eigen3 REQUIRED)
 find_package(benchmark REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
-  CATKIN_DEPENDS asv_common asv_msgs geometry_msgs nav_msgs nodelet roscpp sensor_msgs
+  CATKIN_DEPENDS asv_common asv_msgs diagnostic_msgs geometry_msgs nav_msgs nodelet roscpp
+    sensor_msgs tf2 tf2_msgs
   DEPENDS EIGEN3
 )
 
@@ -29,6 +30,7 @@ target_link_libraries(${PROJECT_NAME}_core asv_config)
 
 # ROS glue shared by the nodelet, the node and the bag tools (messages <-> core types, bag input).
 add_library(${PROJECT_NAME}_ros
+  src/ros/assembler_pipeline.cpp
   src/ros/assembler_ros.cpp
   src/ros/bag_input.cpp
   src/ros/conversions.cpp)
@@ -57,6 +59,14 @@ set_target_properties(bench_${PROJECT_NAME} PROPERTIES OUTPUT_NAME bench_laser_a
 target_include_directories(bench_${PROJECT_NAME} PRIVATE test)
 target_link_libraries(bench_${PROJECT_NAME} ${PROJECT_NAME}_core benchmark::benchmark)
 
+# The same scan through the nodelet's message pipeline (TF screening, tf2 sampling, trimming).
+add_executable(bench_${PROJECT_NAME}_pipeline bench/bench_pipeline.cpp)
+set_target_properties(bench_${PROJECT_NAME}_pipeline PROPERTIES
+  OUTPUT_NAME bench_laser_assembler_pipeline)
+target_include_directories(bench_${PROJECT_NAME}_pipeline PRIVATE test src/ros)
+target_link_libraries(bench_${PROJECT_NAME}_pipeline ${PROJECT_NAME}_ros ${catkin_LIBRARIES}
+  benchmark::benchmark)
+
 catkin_install_python(PROGRAMS scripts/plot_pole_experiment.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
@@ -64,7 +74,8 @@ install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_ro
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS assemble_bag assembler_node bench_${PROJECT_NAME} pole_experiment
+install(TARGETS assemble_bag assembler_node bench_${PROJECT_NAME} bench_${PROJECT_NAME}_pipeline
+  pole_experiment
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
@@ -86,6 +97,13 @@ if(CATKIN_ENABLE_TESTING)
     test/test_pole_analysis.cpp)
   target_link_libraries(test_${PROJECT_NAME}_core ${PROJECT_NAME}_core ${GTEST_MAIN_LIBRARIES})
   target_compile_definitions(test_${PROJECT_NAME}_core PRIVATE ${ASV_LASER_TEST_DEFS})
+
+  # Bad-input matrix, encoder stall and bounded memory through the nodelet's message pipeline
+  # (in process, no master).
+  catkin_add_gtest(test_${PROJECT_NAME}_pipeline test/test_assembler_pipeline.cpp)
+  target_include_directories(test_${PROJECT_NAME}_pipeline PRIVATE src/ros)
+  target_link_libraries(test_${PROJECT_NAME}_pipeline ${PROJECT_NAME}_ros ${catkin_LIBRARIES}
+    ${GTEST_MAIN_LIBRARIES})
 
   catkin_add_gtest(test_${PROJECT_NAME}_real_room test/test_real_tilting_room.cpp)
   target_link_libraries(test_${PROJECT_NAME}_real_room ${PROJECT_NAME}_ros ${catkin_LIBRARIES}

@@ -15,6 +15,7 @@
   <buildtool_depend>catkin</buildtool_depend>
   <depend>asv_common</depend>
   <depend>asv_msgs</depend>
+  <depend>diagnostic_msgs</depend>
   <depend>eigen</depend>
   <depend>geometry_msgs</depend>
   <depend>nav_msgs</depend>

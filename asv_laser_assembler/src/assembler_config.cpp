@@ -31,9 +31,12 @@ std::string AssemblerConfig::validate() const {
   if (!(max_encoder_gap > 0.0)) err << "max_encoder_gap must be > 0; ";
   if (!(stall_timeout > 0.0)) err << "stall_timeout must be > 0; ";
   if (!(stall_tolerance >= 0.0)) err << "stall_tolerance must be >= 0; ";
+  if (!(max_encoder_rate > 0.0)) err << "max_encoder_rate must be > 0; ";
   if (!(max_pose_gap > 0.0)) err << "max_pose_gap must be > 0; ";
   if (!(reversal_hysteresis > 0.0)) err << "reversal_hysteresis must be > 0; ";
   if (min_sweep_points < 1) err << "min_sweep_points must be >= 1; ";
+  if (!(max_sweep_gap > 0.0)) err << "max_sweep_gap must be > 0; ";
+  if (!(max_sweep_duration > 0.0)) err << "max_sweep_duration must be > 0; ";
   return err.str();
 }
 
@@ -79,12 +82,15 @@ AssemblerConfig readAssemblerConfig(asv_common::StrictConfig* cfg) {
   c.max_encoder_gap = cfg->getDouble("encoder.max_gap", 1e-4, 10.0);
   c.stall_timeout = cfg->getDouble("encoder.stall_timeout", 1e-3, 100.0);
   c.stall_tolerance = cfg->getDouble("encoder.stall_tolerance", 0.0, 0.1);
+  c.max_encoder_rate = cfg->getDouble("encoder.max_rate", 1e-3, 1000.0);
   c.max_pose_gap = cfg->getDouble("pose.max_gap", 1e-4, 10.0);
 
   c.sweep_mode = cfg->getString("sweep.mode", {"half", "full"}) == "full" ? SweepMode::kFull
                                                                           : SweepMode::kHalf;
   c.reversal_hysteresis = cfg->getDouble("sweep.reversal_hysteresis", 1e-6, 1.0);
   c.min_sweep_points = cfg->getInt("sweep.min_points", 1, 100000000);
+  c.max_sweep_gap = cfg->getDouble("sweep.max_gap", 1e-3, 3600.0);
+  c.max_sweep_duration = cfg->getDouble("sweep.max_duration", 0.1, 3600.0);
   return c;
 }
 
@@ -97,6 +103,9 @@ NodeOptions readNodeOptions(asv_common::StrictConfig* cfg) {
   o.tf_sample_period = cfg->getDouble("ros.tf_sample_period", 1e-4, 0.1);
   o.tf_wait = cfg->getDouble("ros.tf_wait", 0.0, 10.0);
   o.buffer_duration = cfg->getDouble("ros.buffer_duration", 0.5, 3600.0);
+  o.max_stamp_lead = cfg->getDouble("ros.max_stamp_lead", 1e-3, 3600.0);
+  o.max_backward_jump = cfg->getDouble("ros.max_backward_jump", 1e-3, 3600.0);
+  o.diagnostics_period = cfg->getDouble("ros.diagnostics_period", 0.01, 3600.0);
   for (const char* key : {"ros.fixed_frame", "ros.base_frame", "ros.mount_frame"}) {
     if (cfg->has(key) && cfg->getString(key).empty()) cfg->addError(key, "must not be empty");
   }

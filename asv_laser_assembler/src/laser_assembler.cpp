@@ -81,15 +81,32 @@ bool LaserAssembler::addScan(const ScanView& scan) {
     return false;
   }
   const double ti = scan.time_increment;
-  if (!std::isfinite(ti) || ti < 0.0 ||
-      static_cast<double>(n - 1) * ti > config_.max_scan_duration) {
+  const double duration = static_cast<double>(n - 1) * ti;  // [s] first to last beam
+  // scan_time 0 means unknown; a scan cannot last longer than the time between two scans.
+  const bool bad_scan_time =
+      scan.has_extent && (!std::isfinite(scan.scan_time) || scan.scan_time < 0.0 ||
+                          (scan.scan_time > 0.0 && duration > scan.scan_time * (1.0 + 1e-6)));
+  if (!std::isfinite(ti) || ti < 0.0 || duration > config_.max_scan_duration || bad_scan_time) {
     ++counters_.scans_rejected_time_increment;
     return false;
   }
+  const double last_angle = scan.angle_min + static_cast<double>(n - 1) * scan.angle_increment;
+  // One increment of slack: drivers disagree whether angle_max is the last beam or one past it.
+  const bool bad_angle_max = scan.has_extent && (!std::isfinite(scan.angle_max) ||
+                                                 std::abs(scan.angle_max - last_angle) >
+                                                     std::abs(scan.angle_increment) + 1e-4);
   if (!std::isfinite(scan.angle_min) || !std::isfinite(scan.angle_increment) ||
       scan.angle_increment == 0.0 ||
-      std::abs(scan.angle_increment) * static_cast<double>(n - 1) > 2.0 * M_PI + 1e-6) {
+      std::abs(scan.angle_increment) * static_cast<double>(n - 1) > 2.0 * M_PI + 1e-6 ||
+      bad_angle_max) {
     ++counters_.scans_rejected_angles;
+    return false;
+  }
+  // Hand-made views may leave the driver limits at 0 (= no limit of the driver's own).
+  const bool limits_given = scan.has_extent || scan.range_min != 0.0 || scan.range_max != 0.0;
+  if (limits_given && (!std::isfinite(scan.range_min) || !std::isfinite(scan.range_max) ||
+                       scan.range_min < 0.0 || scan.range_max <= scan.range_min)) {
+    ++counters_.scans_rejected_range_limits;
     return false;
   }
   if (scan.num_intensities != 0 && (scan.num_intensities != n || scan.intensities == nullptr)) {
@@ -97,18 +114,14 @@ bool LaserAssembler::addScan(const ScanView& scan) {
     ++counters_.scans_rejected_intensity_size;
     return false;
   }
-  have_last_scan_ = true;
-  last_scan_stamp_ = scan.stamp;
   ++counters_.scans_processed;
   counters_.beams_total += n;
   updateBeamCache(scan);
 
-  const double range_min = std::isfinite(scan.range_min)
-                               ? std::max(config_.range_min, scan.range_min)
-                               : config_.range_min;
-  const double range_max = std::isfinite(scan.range_max)
-                               ? std::min(config_.range_max, scan.range_max)
-                               : config_.range_max;
+  const double range_min =
+      limits_given ? std::max(config_.range_min, scan.range_min) : config_.range_min;
+  const double range_max =
+      limits_given ? std::min(config_.range_max, scan.range_max) : config_.range_max;
   const double scale = config_.encoder_scale;
   const double zero = config_.encoder_zero;
   constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
@@ -117,7 +130,7 @@ bool LaserAssembler::addScan(const ScanView& scan) {
   bool enc_interval = false;
   LookupStatus enc_status = LookupStatus::kOutside;
   double enc_t0 = 0.0, enc_t1 = 0.0, enc_a0 = 0.0, enc_rate = 0.0, enc_motion_time = 0.0;
-  bool enc_moving = false;
+  bool enc_moving = false, enc_too_fast = false;
   std::size_t enc_beam = kNone;
   double theta = 0.0, c = 1.0, s = 0.0, dtheta = 0.0, cd = 1.0, sd = 0.0;
 
@@ -130,6 +143,7 @@ bool LaserAssembler::addScan(const ScanView& scan) {
   Eigen::Quaterniond qa = Eigen::Quaterniond::Identity(), q = Eigen::Quaterniond::Identity();
   Eigen::Quaterniond dq = Eigen::Quaterniond::Identity();
   std::size_t pose_beam = kNone;
+  bool tracked_any = false;
 
   for (std::size_t i = 0; i < n; ++i) {
     const double t = scan.stamp + static_cast<double>(i) * ti;
@@ -138,6 +152,7 @@ bool LaserAssembler::addScan(const ScanView& scan) {
     // --- encoder at the beam's own time (motor clock)
     if (!(enc_interval && te >= enc_t0 && te < enc_t1)) {
       enc_interval = false;
+      enc_too_fast = false;
       enc_beam = kNone;
       const std::size_t j = encoder_.intervalIndex(te);
       if (j + 1 < encoder_.size()) {
@@ -146,17 +161,20 @@ bool LaserAssembler::addScan(const ScanView& scan) {
         enc_interval = true;
         enc_t0 = a.time;
         enc_t1 = b.time;
-        enc_status =
-            (b.time - a.time > config_.max_encoder_gap) ? LookupStatus::kGap : LookupStatus::kOk;
         enc_a0 = a.angle;
         enc_rate = (b.angle - a.angle) / (b.time - a.time);
+        const bool gap = b.time - a.time > config_.max_encoder_gap;
+        // A spike, or a frozen encoder catching up, moves faster than the motor can.
+        enc_too_fast = !gap && std::abs(scale * enc_rate) > config_.max_encoder_rate;
+        enc_status = (gap || enc_too_fast) ? LookupStatus::kGap : LookupStatus::kOk;
         enc_motion_time = a.last_motion_time;
         enc_moving = b.last_motion_time > a.last_motion_time;
       } else {
         enc_status = LookupStatus::kOutside;
       }
       // A beam exactly at a sample needs no neighbour (last sample, or a sample before a gap).
-      if (enc_status != LookupStatus::kOk && j < encoder_.size() && encoder_[j].time == te) {
+      if (enc_status != LookupStatus::kOk && !enc_too_fast && j < encoder_.size() &&
+          encoder_[j].time == te) {
         enc_interval = true;
         enc_status = LookupStatus::kOk;
         enc_t0 = enc_t1 = te;  // empty interval: the next beam looks up again
@@ -167,7 +185,7 @@ bool LaserAssembler::addScan(const ScanView& scan) {
       }
     }
     if (enc_status != LookupStatus::kOk) {
-      ++counters_.beams_no_encoder;
+      ++(enc_too_fast ? counters_.beams_encoder_too_fast : counters_.beams_no_encoder);
       continue;
     }
     if (!enc_moving && te - enc_motion_time > config_.stall_timeout) {
@@ -188,6 +206,23 @@ bool LaserAssembler::addScan(const ScanView& scan) {
       c = c_next;
     }
     enc_beam = i;
+    if (!tracked_any) {
+      // Only a scan that reached the sweep orders later ones: a stray scan stamped hours ahead
+      // without encoder data must not make every later scan look out of order.
+      tracked_any = true;
+      have_last_scan_ = true;
+      last_scan_stamp_ = scan.stamp;
+    }
+    if (current_started_ && t - last_tracked_time_ > config_.max_sweep_gap) {
+      // Stall, outage or time jump: the sweep in progress ends before it.
+      ++counters_.sweeps_closed_by_gap;
+      flush();
+    } else if (current_started_ && t - current_.start_time > config_.max_sweep_duration) {
+      // A nod that never reverses (or a hysteresis too wide for it) must not grow without end.
+      ++counters_.sweeps_closed_too_long;
+      flush();
+    }
+    last_tracked_time_ = t;
     trackNod(theta, t);
 
     // --- vehicle pose at the beam's own time
@@ -254,11 +289,17 @@ bool LaserAssembler::addScan(const ScanView& scan) {
     const Eigen::Vector3d origin = r_fb * origin_base + position;
     const Eigen::Vector3d point = origin + static_cast<double>(r) * (r_fb * direction_base);
 
+    const float intensity = scan.num_intensities != 0 ? scan.intensities[i] : 0.0f;
+    if (!std::isfinite(intensity)) {
+      ++counters_.beams_bad_intensity;
+      continue;
+    }
+
     SweepPoint sp;
     sp.x = static_cast<float>(point.x());
     sp.y = static_cast<float>(point.y());
     sp.z = static_cast<float>(point.z());
-    sp.intensity = scan.num_intensities != 0 ? scan.intensities[i] : 0.0f;
+    sp.intensity = intensity;
     sp.t_offset = static_cast<float>(t - current_.start_time);
     sp.origin_x = static_cast<float>(origin.x());
     sp.origin_y = static_cast<float>(origin.y());
@@ -353,6 +394,11 @@ std::vector<Sweep> LaserAssembler::takeSweeps() {
   std::vector<Sweep> out;
   out.swap(completed_);
   return out;
+}
+
+void LaserAssembler::resetEncoder() {
+  encoder_ = EncoderBuffer(config_.stall_tolerance);
+  ++counters_.encoder_restarts;
 }
 
 void LaserAssembler::discardBefore(double time) {

@@ -26,6 +26,10 @@ struct Motion {
   double yaw0 = 0.1, yaw_rate = 0.02;                               // [rad], [rad/s]
   double nod_center = 0.05, nod_amplitude = 0.3, nod_period = 4.0;  // [rad], [rad], [s]
   double nod_phase = 0.0;                                           // [rad]
+  // Motor stall: the true nod angle stands still over [hold_begin, hold_end) [s] and then goes
+  // on from where it stopped (default: never).
+  double hold_begin = std::numeric_limits<double>::infinity();
+  double hold_end = std::numeric_limits<double>::infinity();
 
   double roll(double t) const { return roll_amplitude * std::sin(2.0 * M_PI * t / roll_period); }
   double pitch(double t) const {
@@ -38,7 +42,8 @@ struct Motion {
   }
   /// [rad] true nod angle at laser-clock time t
   double nod(double t) const {
-    return nod_center + nod_amplitude * std::sin(2.0 * M_PI * t / nod_period + nod_phase);
+    const double u = t < hold_begin ? t : (t < hold_end ? hold_begin : t - (hold_end - hold_begin));
+    return nod_center + nod_amplitude * std::sin(2.0 * M_PI * u / nod_period + nod_phase);
   }
 };
 

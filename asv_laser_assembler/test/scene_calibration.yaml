@@ -30,6 +30,9 @@ encoder:
   max_gap: 0.05          # [s] beams between two encoder samples further apart than this are dropped
   stall_timeout: 0.5     # [s] encoder that has not moved by stall_tolerance for this long = stalled motor
   stall_tolerance: 1.0e-5  # [encoder units; rad for asv_msgs/EncoderAngle]
+  # Beams between two samples implying a faster nod are dropped (counted): a spike, or a frozen
+  # encoder catching up. The simulated nod peaks at 0.55 rad/s, one 4096-count step per 10 ms is 0.15.
+  max_rate: 10.0         # [rad/s] of nod angle (scale * encoder units / s), default 10.0
 
 pose:
   max_gap: 0.05   # [s] beams between two pose samples further apart than this are dropped (no pose)
@@ -38,6 +41,13 @@ sweep:
   mode: half                   # half: one cloud per up or down stroke; full: one per up+down nod (cut at the lowest point)
   reversal_hysteresis: 0.0087  # [rad] (0.5 deg) the nod angle must come back this far from its extremum to count as a reversal
   min_points: 100              # [-] sweeps with fewer points are dropped (counted)
+  # A sweep in progress is closed (emitted if it has min_points) when no beam had an encoder angle
+  # for this long (motor stall, encoder or scanner outage, time jump): no sweep stitches the
+  # points before an outage to those after it.
+  max_gap: 1.0                 # [s] default 1.0
+  # A sweep in progress longer than this is closed (emitted) even without a reversal: a nod that
+  # never reverses must not grow one cloud without end (a stroke lasts about 2 s).
+  max_duration: 20.0           # [s] default 20.0
 
 ros:
   fixed_frame: map            # frame of the output clouds
@@ -46,4 +56,7 @@ ros:
   mount_from_tf: true         # true: T_base_mount from TF base_frame -> mount_frame; false: calibration.base_to_mount
   tf_sample_period: 0.0025    # [s] TF is sampled this often over each scan; beams are interpolated in between
   tf_wait: 0.1                # [s] a scan is assembled once the clock is this far past its last beam (TF latency)
-  buffer_duration: 5.0        # [s] encoder and pose samples older than this (before the oldest pending scan) are discarded
+  buffer_duration: 5.0        # [s] encoder and pose samples and TF stamps older than this before the newest stamp of any stream (or the oldest waiting scan) are discarded, default 5.0
+  max_stamp_lead: 1.0         # [s] scans, encoder samples and TF stamped further ahead of the clock are rejected (counted), default 1.0
+  max_backward_jump: 1.0      # [s] stamps of a stream (or the clock) going back by more than this restart it (bag loop, clock reset), default 1.0
+  diagnostics_period: 1.0     # [s] period of the diagnostic_msgs/DiagnosticArray on /diagnostics (counters), default 1.0

@@ -183,6 +183,45 @@ TEST(AssemblerBadInput, BadSamplesAndAbsurdConfigurationAreRejected) {
   EXPECT_THROW(LaserAssembler{bad}, std::invalid_argument);
 }
 
+// The bag tool and the headless runner feed the core directly (no clock to compare with): a stray
+// scan stamped an hour ahead has no encoder data, so it is counted and does not make every later
+// scan look out of order.
+TEST(AssemblerBadInput, StrayScanAheadWithoutEncoderDoesNotWedgeLaterScans) {
+  Fixture f;
+  LaserAssembler assembler(f.config);
+  test::feedStreams(f.sim, 0.0, 1.0, &assembler);
+  ASSERT_TRUE(assembler.addScan(f.view(f.sim.scan(0.5))));
+  const std::uint64_t points = assembler.counters().points_assembled;
+  ScanView stray = f.view(f.sim.scan(0.525));
+  stray.stamp += 3600.0;
+  assembler.addScan(stray);
+  EXPECT_EQ(assembler.counters().beams_no_encoder, f.sim.scan(0.525).ranges.size());
+  const test::SimulatedScan next = f.sim.scan(0.55);
+  EXPECT_TRUE(assembler.addScan(f.view(next)));
+  EXPECT_EQ(assembler.counters().scans_rejected_stamp, 0u);
+  EXPECT_EQ(assembler.counters().points_assembled,
+            points + validRanges(next, f.config.range_min, f.config.range_max));
+}
+
+// A nod that never reverses (here a slow ramp) is cut every sweep.max_duration instead of growing
+// one cloud without end.
+TEST(AssemblerBadInput, SweepWithoutReversalIsClosedAtMaxDuration) {
+  Fixture f;
+  f.sim.motion.nod_period = 400.0;  // rising for 100 s
+  f.sim.motion.nod_amplitude = 0.3;
+  f.config.max_sweep_duration = 2.0;
+  LaserAssembler assembler(f.config);
+  test::feedStreams(f.sim, -0.05, 5.1, &assembler);
+  for (int k = 0; k * f.sim.scan_period < 5.0; ++k) {
+    ASSERT_TRUE(assembler.addScan(f.view(f.sim.scan(k * f.sim.scan_period))));
+  }
+  const std::vector<Sweep> sweeps = assembler.takeSweeps();
+  EXPECT_EQ(assembler.counters().sweeps_closed_too_long, 2u);
+  ASSERT_EQ(sweeps.size(), 2u);
+  for (const Sweep& s : sweeps) EXPECT_NEAR(s.end_time - s.start_time, 2.0, 0.03);
+  EXPECT_LT(assembler.pendingPoints(), sweeps[0].points.size());
+}
+
 TEST(AssemblerBadInput, RandomGarbageNeverCrashesAndEveryBeamIsAccountedFor) {
   Fixture f;
   LaserAssembler assembler(f.config);
@@ -227,9 +266,10 @@ TEST(AssemblerBadInput, RandomGarbageNeverCrashesAndEveryBeamIsAccountedFor) {
   EXPECT_EQ(c.scans_received, 300u);
   EXPECT_EQ(c.scans_received, c.scans_processed + c.scans_rejected_empty + c.scans_rejected_stamp +
                                   c.scans_rejected_time_increment + c.scans_rejected_angles +
-                                  c.scans_rejected_intensity_size);
+                                  c.scans_rejected_range_limits + c.scans_rejected_intensity_size);
   EXPECT_EQ(c.beams_total, c.points_assembled + c.beams_out_of_range + c.beams_no_encoder +
-                               c.beams_encoder_stalled + c.beams_no_pose);
+                               c.beams_encoder_stalled + c.beams_encoder_too_fast +
+                               c.beams_no_pose + c.beams_bad_intensity);
   EXPECT_GT(c.scans_processed, 100u);
   EXPECT_GT(c.encoder_samples_rejected, 0u);
   EXPECT_GT(c.pose_samples_rejected, 0u);

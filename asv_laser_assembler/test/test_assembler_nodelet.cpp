@@ -1,12 +1,15 @@
 // rostest (nodelet and node): the assembler fed live (wall-clock stamps) from the analytic scene
-// through /laser/scan, /laser/encoder and TF. Checks laziness, the PointCloud2 layout and the
-// geometry.
+// through /laser/scan, /laser/encoder and TF, with a few bad messages slipped in. Checks laziness,
+// the PointCloud2 layout, the geometry, and that /diagnostics counts exactly the bad messages.
+// (The full bad-input matrix runs in process on the same pipeline: test_assembler_pipeline.cpp.)
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <mutex>
 #include <vector>
 
 #include <asv_msgs/EncoderAngle.h>
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
@@ -46,6 +49,21 @@ TEST(AssemblerNodelet, PublishesMotionCompensatedSweepsOnlyWhenSubscribed) {
   sim.range_noise = 0.01;
   sim.motion.nod_period = 2.0;  // reversals 0.5 s, 1.5 s, 2.5 s after the start
 
+  std::mutex diagnostics_mutex;
+  diagnostic_msgs::DiagnosticStatus last_status;
+  bool have_status = false;
+  int worst_level = -1;  // over the run: WARN (bad messages, start-up losses) while active
+  ros::Subscriber diagnostics_sub = nh.subscribe<diagnostic_msgs::DiagnosticArray>(
+      "/diagnostics", 10, [&](const diagnostic_msgs::DiagnosticArrayConstPtr& a) {
+        std::lock_guard<std::mutex> lock(diagnostics_mutex);
+        for (const diagnostic_msgs::DiagnosticStatus& s : a->status) {
+          if (s.name.find("laser assembler") != std::string::npos) {
+            last_status = s;
+            have_status = true;
+            worst_level = std::max(worst_level, static_cast<int>(s.level));
+          }
+        }
+      });
   ros::Publisher scan_pub = nh.advertise<sensor_msgs::LaserScan>("/laser/scan", 50);
   ros::Publisher encoder_pub = nh.advertise<asv_msgs::EncoderAngle>("/laser/encoder", 200);
   tf2_ros::StaticTransformBroadcaster static_tf;
@@ -109,6 +127,32 @@ TEST(AssemblerNodelet, PublishesMotionCompensatedSweepsOnlyWhenSubscribed) {
     const double scan_t = next_scan * sim.scan_period;
     if (scan_t + 0.02 <= now && scan_t < duration) {
       const test::SimulatedScan s = sim.scan(scan_t);
+      if (next_scan == 20 || next_scan == 40 || next_scan == 60) {
+        // Bad messages between the good ones (stamps in between, so nothing good is displaced):
+        // a NaN angle_max, wrong-sized intensities, a scan stamped two hours ahead, and a NaN
+        // encoder angle. The good scans around them must still assemble as before.
+        sensor_msgs::LaserScanPtr bad(new sensor_msgs::LaserScan);
+        bad->header.stamp = start + ros::Duration(scan_t - 0.5 * sim.scan_period);
+        bad->header.frame_id = "laser";
+        bad->angle_min = sim.angle_min;
+        bad->angle_increment = sim.angle_increment;
+        bad->angle_max = sim.angle_min + (sim.num_beams - 1) * sim.angle_increment;
+        bad->time_increment = sim.time_increment;
+        bad->scan_time = sim.scan_period;
+        bad->range_min = 0.02;
+        bad->range_max = 60.0;
+        bad->ranges = s.ranges;
+        bad->intensities = s.intensities;
+        if (next_scan == 20) bad->angle_max = NAN;
+        if (next_scan == 40) bad->intensities.resize(10);
+        if (next_scan == 60) bad->header.stamp += ros::Duration(7200.0);
+        scan_pub.publish(bad);
+        asv_msgs::EncoderAngle enc;
+        enc.header.stamp = start + ros::Duration(scan_t - 0.005);
+        enc.header.frame_id = "laser_mount";
+        enc.angle = NAN;
+        if (next_scan == 20) encoder_pub.publish(enc);
+      }
       sensor_msgs::LaserScanPtr scan(new sensor_msgs::LaserScan);
       scan->header.stamp = start + ros::Duration(scan_t);
       scan->header.frame_id = "laser";
@@ -135,6 +179,28 @@ TEST(AssemblerNodelet, PublishesMotionCompensatedSweepsOnlyWhenSubscribed) {
   }
   EXPECT_EQ(scan_pub.getNumSubscribers(), 0u);
   EXPECT_EQ(encoder_pub.getNumSubscribers(), 0u);
+
+  // /diagnostics (every ros.diagnostics_period = 1 s) counts exactly the bad messages.
+  const ros::WallTime diagnostics_until = ros::WallTime::now() + ros::WallDuration(1.5);
+  while (ros::WallTime::now() < diagnostics_until) ros::WallDuration(0.05).sleep();
+  {
+    std::lock_guard<std::mutex> lock(diagnostics_mutex);
+    ASSERT_TRUE(have_status);
+    const auto value = [&](const std::string& key) {
+      for (const diagnostic_msgs::KeyValue& kv : last_status.values) {
+        if (kv.key == key) return kv.value;
+      }
+      return std::string("missing");
+    };
+    EXPECT_EQ(value("scans_rejected_angles"), "1");
+    EXPECT_EQ(value("scans_rejected_intensity_size"), "1");
+    EXPECT_EQ(value("scans_rejected_future"), "1");
+    EXPECT_EQ(value("encoder_samples_rejected"), "1");
+    EXPECT_EQ(value("scans_rejected_stamp"), "0");
+    EXPECT_EQ(value("restarts_scan_jump"), "0");
+    EXPECT_EQ(worst_level, diagnostic_msgs::DiagnosticStatus::WARN);
+    std::printf("diagnostics: level %d, %s\n", last_status.level, last_status.message.c_str());
+  }
 
   std::lock_guard<std::mutex> lock(mutex);
   // Reversals at 0.5, 1.5 and 2.5 s close three sweeps; the last one stays open.

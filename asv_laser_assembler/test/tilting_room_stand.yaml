@@ -21,9 +21,12 @@ encoder:
   max_gap: 0.1           # [s] two samples per scan (first and last beam), scans 0.1 s apart
   stall_timeout: 0.5     # [s] the servo steps every 0.1 s
   stall_tolerance: 1.0e-4  # [encoder units = deg here]
+  max_rate: 10.0         # [rad/s] of nod angle; the servo turns 0.075 deg per 0.1 s
 pose:
   max_gap: 0.05          # [s] the static pose is sampled every 10 ms
 sweep:
   mode: half             # 0.08 -> 60 deg, then part of the way back: two half sweeps
   reversal_hysteresis: 0.0087  # [rad] of nod angle (0.5 deg = about 7 servo steps)
   min_points: 100        # [-]
+  max_gap: 1.0           # [s] no beam with an encoder angle for this long closes the sweep
+  max_duration: 120.0    # [s] the servo takes about 90 s for its one slow stroke

@@ -28,11 +28,16 @@ struct AssemblerConfig {
   double max_encoder_gap = 0.05;    ///< [s]
   double stall_timeout = 0.5;       ///< [s]
   double stall_tolerance = 1e-4;    ///< [rad]
+  double max_encoder_rate = 10.0;   ///< [rad/s] of nod angle; faster intervals are not trusted
   double max_pose_gap = 0.05;       ///< [s]
 
   SweepMode sweep_mode = SweepMode::kHalf;
   double reversal_hysteresis = 0.0087;  ///< [rad]
   int min_sweep_points = 100;
+  /// [s] the sweep in progress is closed when no beam had an encoder angle for this long
+  double max_sweep_gap = 1.0;
+  /// [s] a sweep in progress longer than this is closed (a nod that never reverses)
+  double max_sweep_duration = 20.0;
 
   /// Empty when consistent, else a message naming the offending field.
   std::string validate() const;
@@ -51,6 +56,11 @@ struct NodeOptions {
   double tf_sample_period = 0.0025;  ///< [s]
   double tf_wait = 0.1;              ///< [s]
   double buffer_duration = 5.0;      ///< [s]
+  /// [s] scans, encoder samples and TF stamped further ahead of the clock are rejected
+  double max_stamp_lead = 1.0;
+  /// [s] a stream (or the clock) whose stamps go back by more than this restarts (bag loop)
+  double max_backward_jump = 1.0;
+  double diagnostics_period = 1.0;  ///< [s] /diagnostics publication period
 };
 NodeOptions readNodeOptions(asv_common::StrictConfig* config);
 

@@ -45,6 +45,9 @@ class LaserAssembler {
   std::vector<Sweep> takeSweeps();
   /// Drops buffered samples older than laser-clock `time` [s] (memory bound for live use).
   void discardBefore(double time);
+  /// Forgets every encoder sample (the encoder clock jumped back: its old samples would make
+  /// every new one look out of order). Counted in encoder_restarts.
+  void resetEncoder();
 
   const AssemblerCounters& counters() const { return counters_; }
   const AssemblerConfig& config() const { return config_; }
@@ -76,8 +79,9 @@ class LaserAssembler {
   double cached_angle_min_ = 0.0, cached_angle_increment_ = 0.0;
   bool cache_valid_ = false;
 
-  double last_scan_stamp_ = 0.0;
+  double last_scan_stamp_ = 0.0;  ///< [s] of the last scan with a beam that reached the sweep
   bool have_last_scan_ = false;
+  double last_tracked_time_ = 0.0;  ///< [s] newest beam that reached the sweep segmentation
 
   // Sweep segmentation state (nod angle = calibrated encoder angle [rad]).
   Sweep current_;

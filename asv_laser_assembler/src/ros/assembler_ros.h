@@ -1,10 +1,9 @@
-// ROS wrapper of the assembler core: /laser/scan + /laser/encoder + TF -> /laser/sweep.
-// Holds no algorithm: it buffers scans for the TF latency, samples TF every tf_sample_period
-// over each scan into the core's pose buffer (the core interpolates per beam), and publishes the
-// core's sweeps. Subscriptions exist only while someone listens to /laser/sweep.
+// ROS wrapper of the assembler: /laser/scan + /laser/encoder + /tf + /tf_static -> /laser/sweep,
+// counters on /diagnostics. Holds no algorithm and no bad-input policy: both live in
+// AssemblerPipeline (messages in, sweeps out), which this class feeds with ros::Time::now().
+// Subscriptions exist only while someone listens to /laser/sweep.
 #pragma once
 
-#include <deque>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -12,11 +11,11 @@
 #include <asv_msgs/EncoderAngle.h>
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
-#include <tf2_ros/buffer.h>
-#include <tf2_ros/transform_listener.h>
+#include <tf2/buffer_core.h>
+#include <tf2_msgs/TFMessage.h>
 
+#include "assembler_pipeline.h"
 #include "asv_laser_assembler/assembler_config.h"
-#include "asv_laser_assembler/laser_assembler.h"
 
 namespace asv_laser_assembler {
 
@@ -33,31 +32,26 @@ class AssemblerRos {
   void connectionChanged();
   void scanCallback(const sensor_msgs::LaserScanConstPtr& scan);
   void encoderCallback(const asv_msgs::EncoderAngleConstPtr& encoder);
-  void processReadyScans(const ros::Time& now);
-  bool ensureMount();
-  void sampleTf(double t_begin, double t_end);
+  void tfCallback(const tf2_msgs::TFMessageConstPtr& message, bool is_static);
+  void processAndPublish(double now);
   void reportDrops();
-  void resetState();
+  void publishDiagnostics();
 
   std::string name_;
   ros::NodeHandle nh_;
-  AssemblerConfig core_config_;
   NodeOptions options_;
-  std::unique_ptr<LaserAssembler> core_;
-  bool mount_known_ = false;
+  // TF is fed by our own /tf subscriptions (not a TransformListener), so that the pipeline sees
+  // every TF stamp of base_frame and screens TF like every other input.
+  tf2::BufferCore tf_buffer_;
+  std::unique_ptr<AssemblerPipeline> pipeline_;
 
-  tf2_ros::Buffer tf_buffer_;
-  tf2_ros::TransformListener tf_listener_;
-  ros::Publisher sweep_pub_;
-  ros::Subscriber scan_sub_, encoder_sub_;
+  ros::Publisher sweep_pub_, diagnostics_pub_;
+  ros::Subscriber scan_sub_, encoder_sub_, tf_sub_, tf_static_sub_;
+  ros::WallTimer diagnostics_timer_;
 
   std::mutex mutex_;
-  std::deque<sensor_msgs::LaserScanConstPtr> pending_;
-  double last_tf_sample_ = -1.0;     ///< [s] newest pose sample taken from TF
-  double newest_scan_stamp_ = -1.0;  ///< [s] to detect the clock jumping back (bag loop, restart)
-  std::uint64_t scans_dropped_queue_full_ = 0;
-  std::uint64_t scans_dropped_no_mount_ = 0;
-  AssemblerCounters reported_;
+  bool active_ = false;
+  AssemblerPipeline::Counters logged_, diagnosed_;
 };
 
 }  // namespace asv_laser_assembler

@@ -13,6 +13,9 @@ ScanView toScanView(const sensor_msgs::LaserScan& scan) {
   v.time_increment = scan.time_increment;
   v.range_min = scan.range_min;
   v.range_max = scan.range_max;
+  v.has_extent = true;
+  v.angle_max = scan.angle_max;
+  v.scan_time = scan.scan_time;
   v.ranges = scan.ranges.data();
   v.num_ranges = scan.ranges.size();
   v.intensities = scan.intensities.data();

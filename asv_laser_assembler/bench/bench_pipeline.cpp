@@ -1,0 +1,90 @@
+// Cost of one 1081-beam scan through the nodelet's AssemblerPipeline: the screening of its TF
+// (2.5 transforms) and encoder (2.5 samples) messages, the TF hole check, tf2 lookups every
+// ros.tf_sample_period over the scan, the core's assembly, and the buffer trimming. Not a test.
+// Run: bench_laser_assembler_pipeline
+#include <memory>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "analytic_scene.h"
+#include "assembler_pipeline.h"
+
+namespace {
+
+namespace la = asv_laser_assembler;
+
+geometry_msgs::TransformStamped transform(double stamp, const char* parent, const char* child,
+                                          const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
+  geometry_msgs::TransformStamped t;
+  t.header.stamp = ros::Time(stamp);
+  t.header.frame_id = parent;
+  t.child_frame_id = child;
+  t.transform.translation.x = p.x();
+  t.transform.translation.y = p.y();
+  t.transform.translation.z = p.z();
+  t.transform.rotation.w = q.w();
+  t.transform.rotation.x = q.x();
+  t.transform.rotation.y = q.y();
+  t.transform.rotation.z = q.z();
+  return t;
+}
+
+void BM_PipelineScan1081(benchmark::State& state) {
+  la::test::Simulator sim;
+  const int num_scans = 400;  // 10 s, replayed with growing stamps
+  std::vector<la::test::SimulatedScan> scans;
+  for (int k = 0; k < num_scans; ++k) scans.push_back(sim.scan(k * sim.scan_period));
+  la::NodeOptions options;
+  tf2::BufferCore tf;
+  la::AssemblerPipeline pipeline(sim.calibration, options, &tf);
+  const double t0 = 1000.0;  // [s] stamps = scene time + t0 + replay offset
+  tf2_msgs::TFMessage mount;
+  mount.transforms.push_back(transform(t0, "base_link", "laser_mount",
+                                       sim.calibration.base_to_mount.translation(),
+                                       Eigen::Quaterniond(sim.calibration.base_to_mount.linear())));
+  pipeline.addTf(mount, true, t0);
+  long sample = 0, scan = 0;
+  std::size_t sweeps = 0;
+  for (auto _ : state) {
+    // Everything due up to the delivery of scan `scan`: TF and encoder at 100 Hz, then the scan.
+    const double scene = (scan % num_scans) * sim.scan_period;
+    const double offset = t0 + (scan / num_scans) * (num_scans * sim.scan_period);
+    const double deliver = scene + 0.02;
+    for (; sample * 0.01 - (scan / num_scans) * num_scans * sim.scan_period <= deliver; ++sample) {
+      const double ts = sample * 0.01 - (scan / num_scans) * num_scans * sim.scan_period;
+      tf2_msgs::TFMessage m;
+      m.transforms.push_back(transform(ts + offset, "map", "base_link", sim.motion.position(ts),
+                                       sim.motion.attitude(ts)));
+      pipeline.addTf(m, false, ts + offset);
+      asv_msgs::EncoderAngle e;
+      const double te = ts + sim.calibration.encoder_time_offset;
+      e.header.stamp = ros::Time(te + offset);
+      e.angle = sim.encoderReading(te);
+      pipeline.addEncoder(e, ts + offset);
+      sweeps += pipeline.process(ts + offset).size();
+    }
+    sensor_msgs::LaserScanPtr msg(new sensor_msgs::LaserScan);
+    msg->header.stamp = ros::Time(scene + offset);
+    msg->angle_min = sim.angle_min;
+    msg->angle_increment = sim.angle_increment;
+    msg->angle_max = sim.angle_min + (sim.num_beams - 1) * sim.angle_increment;
+    msg->time_increment = sim.time_increment;
+    msg->scan_time = sim.scan_period;
+    msg->range_min = 0.02;
+    msg->range_max = 60.0;
+    msg->ranges = scans[scan % num_scans].ranges;
+    msg->intensities = scans[scan % num_scans].intensities;
+    pipeline.addScan(msg, deliver + offset);
+    sweeps += pipeline.process(deliver + offset).size();
+    ++scan;
+  }
+  state.counters["sweeps"] = static_cast<double>(sweeps);
+  state.counters["points"] = static_cast<double>(pipeline.counters().core.points_assembled);
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_PipelineScan1081)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
