@@ -42,6 +42,7 @@ target_link_libraries(${PROJECT_NAME}_core ${GeographicLib_LIBRARIES} ${PROJ_LIB
 # processor drives the same message-to-estimate code as the nodelets.
 add_library(${PROJECT_NAME}_ros
   src/ros/estimator_adapter.cpp
+  src/ros/estimator_diagnostics.cpp
   src/ros/ros_conversions.cpp
   src/ros/static_mounts.cpp
   src/ros/wrapper_ic.cpp
@@ -101,6 +102,16 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_ros_conversions ${PROJECT_NAME}_ros ${catkin_LIBRARIES}
     ${GTEST_MAIN_LIBRARIES})
 
+  # Bad-input matrix through EstimatorAdapter with the shipped configs (messages written with
+  # GeographicLib from the synthetic truth).
+  catkin_add_gtest(test_bad_input test/test_bad_input.cpp)
+  target_include_directories(test_bad_input SYSTEM PRIVATE ${catkin_INCLUDE_DIRS}
+    ${GeographicLib_INCLUDE_DIRS})
+  target_link_libraries(test_bad_input ${PROJECT_NAME}_ros ${GeographicLib_LIBRARIES}
+    ${catkin_LIBRARIES} ${GTEST_MAIN_LIBRARIES})
+  target_compile_definitions(test_bad_input PRIVATE
+    ASV_ESTIMATION_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
+
   # Real recordings stay in the shared folder (ASV_SHARED_DIR overrides at run time).
   find_package(rosbag REQUIRED)
   catkin_add_gtest(test_real_data test/test_real_data.cpp)
@@ -127,6 +138,17 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_regression_sim PRIVATE
     ASV_SIMULATE_MISSION_DEVEL="${CATKIN_DEVEL_PREFIX}/lib/asv_simulation/simulate_mission"
     ASV_WINDY_SCENARIO="${CMAKE_CURRENT_SOURCE_DIR}/../asv_simulation/config/scenarios/windy_waves.yaml")
+
+  # Sensor faults on the simulated windy mission (asv_simulation's library in memory).
+  find_package(asv_simulation REQUIRED)
+  catkin_add_gtest(test_sensor_faults test/test_sensor_faults.cpp)
+  target_include_directories(test_sensor_faults SYSTEM PRIVATE ${catkin_INCLUDE_DIRS}
+    ${asv_simulation_INCLUDE_DIRS})
+  target_link_libraries(test_sensor_faults ${PROJECT_NAME}_ros ${asv_simulation_LIBRARIES}
+    ${catkin_LIBRARIES} ${GTEST_MAIN_LIBRARIES})
+  target_compile_definitions(test_sensor_faults PRIVATE
+    ASV_ESTIMATION_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config"
+    ASV_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../asv_simulation/config/scenarios")
 
   add_rostest_gtest(test_estimators_ros test/estimators.test test/test_estimators_ros.cpp)
   target_include_directories(test_estimators_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})

@@ -40,6 +40,10 @@ initial:
   roll_pitch_std_rad: 0.05          # [rad] (default 0.05)
   yaw_std_rad: 0.1                  # [rad] (default 0.1)
   gyro_bias_std_radps: 0.01         # [rad/s] (default 0.01)
+environment_force:                  # slowly varying wind/current/wave-drift force, world frame (Fossen's bias b)
+  enabled: true                     # false = the paper's filter exactly (default true)
+  random_walk_n_per_sqrt_s: 0.5     # [N/sqrt(s)] random walk of each north/east component (default 0.5)
+  initial_std_n: 20.0               # [N] prior std of each component (default 20)
 # World frame of the GPS conversion and ROS outputs (read by the ROS wrapper)
 world_frame:
   type: local_enu                   # local_enu | lv95 (Swiss EPSG:2056, as in the paper) | utm (default local_enu)

@@ -46,6 +46,10 @@ cf:
 initial:
   position_std_m: 2.0               # [m] (default 2.0)
   velocity_std_mps: 0.5             # [m/s] (default 0.5)
+environment_force:                  # slowly varying wind/current/wave-drift force, world frame (Fossen's bias b)
+  enabled: true                     # false = the paper's filter exactly (default true)
+  random_walk_n_per_sqrt_s: 0.5     # [N/sqrt(s)] random walk of each north/east component (default 0.5)
+  initial_std_n: 20.0               # [N] prior std of each component (default 20)
 # World frame of the GPS conversion and ROS outputs (read by the ROS wrapper)
 world_frame:
   type: local_enu                   # local_enu | lv95 (Swiss EPSG:2056, as in the paper) | utm (default local_enu)

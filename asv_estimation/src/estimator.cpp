@@ -40,15 +40,37 @@ bool Estimator::admit(Sensor sensor, double stamp, bool valid) {
     ++c.rejected_invalid;
     return false;
   }
-  if (std::isfinite(newest_stamp_) && stamp > newest_stamp_ + frontend_.max_time_jump_s) {
-    // A gap this long cannot be bridged by prediction (the model would be integrated blind for
-    // longer than it is trustworthy): finish what is queued, then start over at the next fix.
-    release(std::numeric_limits<double>::infinity());
-    reset();
-    ++resets_;
-    last_stamp_.fill(kNaN);
-    newest_stamp_ = kNaN;
-    released_until_ = kNaN;
+  if (std::isfinite(newest_stamp_)) {
+    // A stamp beyond max_time_jump_s of the current timeline is either one stray stamp (a glitch,
+    // an unset header) or the start of another timeline (a bag loop, a clock step, a pause).
+    // Only a run of kTimelineConfirmations consecutive measurements agreeing on the new timeline
+    // restarts the filter there; a stray stamp is rejected and cannot move the timeline.
+    const double reference = std::isfinite(released_until_) ? released_until_ : newest_stamp_;
+    const bool off_timeline = stamp > newest_stamp_ + frontend_.max_time_jump_s ||
+                              stamp < reference - frontend_.max_time_jump_s;
+    if (!off_timeline) {
+      timeline_candidates_ = 0;
+    } else {
+      const bool continues_candidate =
+          timeline_candidates_ > 0 &&
+          std::abs(stamp - timeline_candidate_stamp_) <= frontend_.max_time_jump_s;
+      timeline_candidates_ = continues_candidate ? timeline_candidates_ + 1 : 1;
+      timeline_candidate_stamp_ = stamp;
+      if (timeline_candidates_ < kTimelineConfirmations) {
+        ++c.rejected_out_of_order;
+        return false;
+      }
+      // The model cannot bridge the gap (or the time went backwards): finish what is queued,
+      // then start over at the next fix of the new timeline.
+      release(std::numeric_limits<double>::infinity());
+      reset();
+      ++resets_;
+      last_stamp_.fill(kNaN);
+      newest_stamp_ = kNaN;
+      released_until_ = kNaN;
+      timeline_candidates_ = 0;
+      consecutive_gps_gated_ = 0;
+    }
   }
   const std::size_t index = static_cast<std::size_t>(sensor);
   if (std::isfinite(released_until_) && stamp < released_until_) {

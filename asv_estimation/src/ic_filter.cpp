@@ -144,6 +144,21 @@ void IcFilter::predictTo(double stamp, const Vector3d& gyro, const Vector3d& spe
   covariance_.diagonal().segment<3>(kV).array() += qa;
   covariance_.diagonal().segment<3>(kBg).array() += qbg;
   covariance_.diagonal().segment<3>(kBa).array() += qba;
+  if (have_imu_) {
+    // Across an IMU gap the input is a held (or averaged) sample: its error is not white noise
+    // but as large as the motion the gap hides (waves rock the boat at ~0.1 rad/s), and it acts
+    // over the whole gap, so the attitude and velocity variances grow with the square of the
+    // stale time s: sigma^2 (s(stamp)^2 - s(time)^2) per interval. Without it the filter
+    // trusts a tilt integrated blind and needs minutes to correct it through the GPS.
+    auto stale = [this](double t) { return std::max(0.0, t - last_imu_.stamp - kImuStaleAfterS); };
+    const double growth = stale(stamp) * stale(stamp) - stale(time_) * stale(time_);
+    if (growth > 0.0) {
+      covariance_.diagonal().segment<3>(kTheta).array() +=
+          kHeldGyroStdRadps * kHeldGyroStdRadps * growth;
+      covariance_.diagonal().segment<3>(kV).array() +=
+          kHeldAccelStdMps2 * kHeldAccelStdMps2 * growth;
+    }
+  }
   covariance_ = 0.5 * (covariance_ + covariance_.transpose());
   time_ = stamp;
 }
@@ -173,18 +188,13 @@ void IcFilter::tryInitialize(double stamp) {
   const Matrix3d r = rotationFromEuler(tilt.x(), tilt.y(), init_compass_.heading);
   x.attitude = Eigen::Quaterniond(r);
   x.position_ned = init_gps_.antenna_position_ned - r * frontend_.gps_lever_arm_frd;
-  Covariance p = Covariance::Zero();
-  p.diagonal().segment<3>(kP).setConstant(params_.initial_position_std_m *
-                                          params_.initial_position_std_m);
-  p.diagonal().segment<2>(kTheta).setConstant(params_.initial_roll_pitch_std_rad *
-                                              params_.initial_roll_pitch_std_rad);
-  p(kTheta + 2, kTheta + 2) = params_.initial_yaw_std_rad * params_.initial_yaw_std_rad;
-  p.diagonal().segment<3>(kV).setConstant(params_.initial_velocity_std_mps *
-                                          params_.initial_velocity_std_mps);
-  p.diagonal().segment<3>(kBg).setConstant(params_.initial_gyro_bias_std_radps *
-                                           params_.initial_gyro_bias_std_radps);
-  p.diagonal().segment<3>(kBa).setConstant(params_.initial_accel_bias_std_mps2 *
-                                           params_.initial_accel_bias_std_mps2);
+  const IcParams& q = params_;
+  const Covariance p = initialCovariance<kDim>({{kP, 3, q.initial_position_std_m},
+                                                {kTheta, 2, q.initial_roll_pitch_std_rad},
+                                                {kTheta + 2, 1, q.initial_yaw_std_rad},
+                                                {kV, 3, q.initial_velocity_std_mps},
+                                                {kBg, 3, q.initial_gyro_bias_std_radps},
+                                                {kBa, 3, q.initial_accel_bias_std_mps2}});
   initialize(stamp, x, p);
 }
 
@@ -213,11 +223,9 @@ void IcFilter::processGps(const GpsSample& gps) {
   if (have_imu_) predictTo(gps.stamp, last_imu_.angular_velocity_frd, last_imu_.specific_force_frd);
   const Vector3d innovation =
       gps.antenna_position_ned - predictGps(nominal_, frontend_.gps_lever_arm_frd);
-  Eigen::Matrix3d r = 0.5 * (gps.covariance_ned + gps.covariance_ned.transpose());
-  r.diagonal() = r.diagonal().cwiseMax(frontend_.gps_min_variance_m2);
   const Eigen::Matrix<double, 3, kDim> h = gpsJacobian(nominal_, frontend_.gps_lever_arm_frd);
-  const Eigen::Matrix3d s = h * covariance_ * h.transpose() + r;
-  if (!gateAndRecord<3>(Sensor::kGps, innovation, s, frontend_.gps_gate_chi2)) return;
+  Eigen::Matrix3d r;
+  if (!gateGps<kDim>(gps, innovation, h, kP, &covariance_, &r)) return;
   applyUpdate<3>(innovation, h, r);
 }
 

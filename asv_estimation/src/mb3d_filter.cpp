@@ -24,6 +24,21 @@ Matrix3d rotatedVectorEulerJacobian(double roll, double pitch, double yaw, const
   return j;
 }
 
+// d(R^T v)/d(roll, pitch, yaw) for R = Rz Ry Rx: (dR/dtheta_i)^T v with dRx/droll = Rx S(e1),
+// dRy/dpitch = Ry S(e2), dRz/dyaw = S(e3) Rz, and S^T = -S.
+Matrix3d inverseRotatedVectorEulerJacobian(double roll, double pitch, double yaw,
+                                           const Vector3d& v) {
+  const Matrix3d rx = Eigen::AngleAxisd(roll, Vector3d::UnitX()).toRotationMatrix();
+  const Matrix3d ry = Eigen::AngleAxisd(pitch, Vector3d::UnitY()).toRotationMatrix();
+  const Matrix3d rz = Eigen::AngleAxisd(yaw, Vector3d::UnitZ()).toRotationMatrix();
+  const Matrix3d rt = (rz * ry * rx).transpose();
+  Matrix3d j;
+  j.col(0) = -skew(Vector3d::UnitX()) * rt * v;
+  j.col(1) = -rx.transpose() * skew(Vector3d::UnitY()) * ry.transpose() * rz.transpose() * v;
+  j.col(2) = -rt * skew(Vector3d::UnitZ()) * v;
+  return j;
+}
+
 Matrix3d eulerRateEulerJacobian(double roll, double pitch, const Vector3d& w) {
   const double cr = std::cos(roll), sr = std::sin(roll);
   const double cp = std::cos(pitch), sp = std::sin(pitch), tp = std::tan(pitch);
@@ -66,7 +81,9 @@ Mb3dFilter::StateVector Mb3dFilter::derivative(const StateVector& x, const Vecto
   // Eq. 2-4: M nu_dot = tau - C(nu) nu - D nu - G eta, with C(nu) nu = [m w x v; w x (I_g w)].
   const Vector3d restoring_force(0.0, 0.0, m.restoring_z * (x(kPos + 2) - m.equilibrium_down_m));
   const Vector3d restoring_moment(m.restoring_roll * roll, m.restoring_pitch * pitch, 0.0);
-  xdot.segment<3>(kLinVel) = (tau.head<3>() - m.mass_kg * w.cross(v) -
+  const Vector3d environment_frd = rotationFromEuler(roll, pitch, yaw).transpose() *
+                                   Vector3d(x(kEnvForce), x(kEnvForce + 1), 0.0);
+  xdot.segment<3>(kLinVel) = (tau.head<3>() + environment_frd - m.mass_kg * w.cross(v) -
                               m.damping.head<3>().cwiseProduct(v) - restoring_force) /
                              m.mass_kg;
   xdot.segment<3>(kAngVel) =
@@ -88,6 +105,11 @@ Mb3dFilter::Covariance Mb3dFilter::derivativeJacobian(const StateVector& x,
   a.block<3, 3>(kEuler, kEuler) = eulerRateEulerJacobian(roll, pitch, w);
   a.block<3, 3>(kEuler, kAngVel) = eulerRateTransform(roll, pitch);
   a(kLinVel + 2, kPos + 2) = -m.restoring_z / m.mass_kg;
+  const Vector3d environment_ned(x(kEnvForce), x(kEnvForce + 1), 0.0);
+  a.block<3, 3>(kLinVel, kEuler) =
+      inverseRotatedVectorEulerJacobian(roll, pitch, yaw, environment_ned) / m.mass_kg;
+  a.block<3, 2>(kLinVel, kEnvForce) =
+      rotationFromEuler(roll, pitch, yaw).transpose().leftCols<2>() / m.mass_kg;
   // d(-w x v)/dv = -[w]x, d(-w x v)/dw = [v]x.
   a.block<3, 3>(kLinVel, kLinVel) =
       -skew(w) - Matrix3d(m.damping.head<3>().asDiagonal()) / m.mass_kg;
@@ -146,6 +168,10 @@ void Mb3dFilter::step(double dt) {
       qt * m.inertia_kgm2.cwiseProduct(m.inertia_kgm2).cwiseInverse();
   covariance_.diagonal().segment<3>(kBias).array() +=
       params_.gyro_bias_random_walk * params_.gyro_bias_random_walk * dt;
+  const EnvironmentForceParams& env = params_.environment_force;
+  if (env.enabled)
+    covariance_.diagonal().segment<2>(kEnvForce).array() +=
+        env.random_walk_n_per_sqrt_s * env.random_walk_n_per_sqrt_s * dt;
   covariance_ = 0.5 * (covariance_ + covariance_.transpose());
   time_ += dt;
 }
@@ -190,18 +216,16 @@ void Mb3dFilter::tryInitialize(double stamp) {
   x.segment<3>(kPos) =
       init_gps_.antenna_position_ned -
       rotationFromEuler(x(kEuler), x(kEuler + 1), x(kEuler + 2)) * frontend_.gps_lever_arm_frd;
-  Covariance p = Covariance::Zero();
   const Mb3dParams& q = params_;
-  p.diagonal().segment<3>(kPos).setConstant(q.initial_position_std_m * q.initial_position_std_m);
-  p.diagonal().segment<2>(kEuler).setConstant(q.initial_roll_pitch_std_rad *
-                                              q.initial_roll_pitch_std_rad);
-  p(kEuler + 2, kEuler + 2) = q.initial_yaw_std_rad * q.initial_yaw_std_rad;
-  p.diagonal().segment<3>(kLinVel).setConstant(q.initial_velocity_std_mps *
-                                               q.initial_velocity_std_mps);
-  p.diagonal().segment<3>(kAngVel).setConstant(q.initial_angular_rate_std_radps *
-                                               q.initial_angular_rate_std_radps);
-  p.diagonal().segment<3>(kBias).setConstant(q.initial_gyro_bias_std_radps *
-                                             q.initial_gyro_bias_std_radps);
+  // Disabled: zero prior and no random walk keep the force at zero, the paper's model.
+  const double force_std = q.environment_force.enabled ? q.environment_force.initial_std_n : 0.0;
+  const Covariance p = initialCovariance<kDim>({{kPos, 3, q.initial_position_std_m},
+                                                {kEuler, 2, q.initial_roll_pitch_std_rad},
+                                                {kEuler + 2, 1, q.initial_yaw_std_rad},
+                                                {kLinVel, 3, q.initial_velocity_std_mps},
+                                                {kAngVel, 3, q.initial_angular_rate_std_radps},
+                                                {kBias, 3, q.initial_gyro_bias_std_radps},
+                                                {kEnvForce, 2, force_std}});
   initialize(stamp, x, p);
 }
 
@@ -234,11 +258,9 @@ void Mb3dFilter::processGps(const GpsSample& gps) {
   predictTo(gps.stamp);
   const Vector3d innovation =
       gps.antenna_position_ned - predictGps(x_, frontend_.gps_lever_arm_frd);
-  Eigen::Matrix3d r = 0.5 * (gps.covariance_ned + gps.covariance_ned.transpose());
-  r.diagonal() = r.diagonal().cwiseMax(frontend_.gps_min_variance_m2);
   const Eigen::Matrix<double, 3, kDim> h = gpsJacobian(x_, frontend_.gps_lever_arm_frd);
-  const Eigen::Matrix3d s = h * covariance_ * h.transpose() + r;
-  if (!gateAndRecord<3>(Sensor::kGps, innovation, s, frontend_.gps_gate_chi2)) return;
+  Eigen::Matrix3d r;
+  if (!gateGps<kDim>(gps, innovation, h, kPos, &covariance_, &r)) return;
   applyUpdate<3>(innovation, h, r);
 }
 

@@ -35,32 +35,34 @@ void MbcfFilter::initialize(double stamp, const Eigen::Quaterniond& attitude,
 MbcfFilter::StateVector MbcfFilter::derivative(const StateVector& y, const Matrix3d& r,
                                                const Vector3d& omega, const Vector3d& force,
                                                const BoatModelParams& m) {
-  StateVector ydot;
-  const Vector3d v = y.tail<3>();
-  ydot.head<3>() = r * v;
-  const Vector3d restoring(0.0, 0.0, m.restoring_z * (y(2) - m.equilibrium_down_m));
-  ydot.tail<3>() =
-      (force - m.mass_kg * omega.cross(v) - m.damping.head<3>().cwiseProduct(v) - restoring) /
-      m.mass_kg;
+  StateVector ydot = StateVector::Zero();
+  const Vector3d v = y.segment<3>(kVel);
+  ydot.segment<3>(kPos) = r * v;
+  const Vector3d restoring(0.0, 0.0, m.restoring_z * (y(kPos + 2) - m.equilibrium_down_m));
+  const Vector3d environment_frd = r.transpose() * Vector3d(y(kEnvForce), y(kEnvForce + 1), 0.0);
+  ydot.segment<3>(kVel) = (force + environment_frd - m.mass_kg * omega.cross(v) -
+                           m.damping.head<3>().cwiseProduct(v) - restoring) /
+                          m.mass_kg;
   return ydot;
 }
 
 MbcfFilter::Covariance MbcfFilter::derivativeJacobian(const Matrix3d& r, const Vector3d& omega,
                                                       const BoatModelParams& m) {
   Covariance a = Covariance::Zero();
-  a.block<3, 3>(0, 3) = r;
-  a(5, 2) = -m.restoring_z / m.mass_kg;
-  a.block<3, 3>(3, 3) = -skew(omega) - Matrix3d(m.damping.head<3>().asDiagonal()) / m.mass_kg;
+  a.block<3, 3>(kPos, kVel) = r;
+  a(kVel + 2, kPos + 2) = -m.restoring_z / m.mass_kg;
+  a.block<3, 3>(kVel, kVel) = -skew(omega) - Matrix3d(m.damping.head<3>().asDiagonal()) / m.mass_kg;
+  a.block<3, 2>(kVel, kEnvForce) = r.transpose().leftCols<2>() / m.mass_kg;
   return a;
 }
 
 Vector3d MbcfFilter::predictGps(const StateVector& y, const Matrix3d& r, const Vector3d& lever) {
-  return y.head<3>() + r * lever;
+  return y.segment<3>(kPos) + r * lever;
 }
 
 Eigen::Matrix<double, 3, MbcfFilter::kDim> MbcfFilter::gpsJacobian() {
   Eigen::Matrix<double, 3, kDim> h = Eigen::Matrix<double, 3, kDim>::Zero();
-  h.block<3, 3>(0, 0).setIdentity();
+  h.block<3, 3>(0, kPos).setIdentity();
   return h;
 }
 
@@ -69,12 +71,15 @@ Vector3d MbcfFilter::correction(const Vector3d& v, const Vector3d& v_hat, double
   return -vex(m);
 }
 
-Vector3d MbcfFilter::modelAcceleration(const StateVector& y, const Vector3d& force,
-                                       const BoatModelParams& m) {
+Vector3d MbcfFilter::modelAcceleration(const StateVector& y, const Matrix3d& r,
+                                       const Vector3d& force, const BoatModelParams& m) {
   // The accelerometer senses every non-gravitational force: thrust, damping and the part of
   // buoyancy that is not balancing gravity (the restoring force G_z eta_z).
-  const Vector3d restoring(0.0, 0.0, m.restoring_z * (y(2) - m.equilibrium_down_m));
-  return (force - m.damping.head<3>().cwiseProduct(y.tail<3>()) - restoring) / m.mass_kg;
+  const Vector3d restoring(0.0, 0.0, m.restoring_z * (y(kPos + 2) - m.equilibrium_down_m));
+  const Vector3d environment_frd = r.transpose() * Vector3d(y(kEnvForce), y(kEnvForce + 1), 0.0);
+  return (force + environment_frd - m.damping.head<3>().cwiseProduct(y.segment<3>(kVel)) -
+          restoring) /
+         m.mass_kg;
 }
 
 void MbcfFilter::step(double dt) {
@@ -84,8 +89,12 @@ void MbcfFilter::step(double dt) {
   const Covariance f = Covariance::Identity() + dt * derivativeJacobian(r, omega_, m);
   y_ += dt * derivative(y_, r, omega_, force, m);
   covariance_ = f * covariance_ * f.transpose();
-  covariance_.diagonal().tail<3>().array() +=
+  covariance_.diagonal().segment<3>(kVel).array() +=
       m.force_noise_density * m.force_noise_density * dt / (m.mass_kg * m.mass_kg);
+  const EnvironmentForceParams& env = params_.environment_force;
+  if (env.enabled)
+    covariance_.diagonal().segment<2>(kEnvForce).array() +=
+        env.random_walk_n_per_sqrt_s * env.random_walk_n_per_sqrt_s * dt;
   covariance_ = 0.5 * (covariance_ + covariance_.transpose());
   time_ += dt;
 }
@@ -111,12 +120,13 @@ void MbcfFilter::tryInitialize(double stamp) {
   }
   const Matrix3d r = rotationFromEuler(roll, pitch, init_compass_.heading);
   StateVector y = StateVector::Zero();
-  y.head<3>() = init_gps_.antenna_position_ned - r * frontend_.gps_lever_arm_frd;
-  Covariance p = Covariance::Zero();
-  p.diagonal().head<3>().setConstant(params_.initial_position_std_m *
-                                     params_.initial_position_std_m);
-  p.diagonal().tail<3>().setConstant(params_.initial_velocity_std_mps *
-                                     params_.initial_velocity_std_mps);
+  y.segment<3>(kPos) = init_gps_.antenna_position_ned - r * frontend_.gps_lever_arm_frd;
+  // Disabled: zero prior and no random walk keep the force at zero, the paper's model.
+  const EnvironmentForceParams& env = params_.environment_force;
+  const Covariance p =
+      initialCovariance<kDim>({{kPos, 3, params_.initial_position_std_m},
+                               {kVel, 3, params_.initial_velocity_std_mps},
+                               {kEnvForce, 2, env.enabled ? env.initial_std_n : 0.0}});
   initialize(stamp, Eigen::Quaterniond(r), Vector3d::Zero(), y, p);
 }
 
@@ -129,11 +139,13 @@ void MbcfFilter::processImu(const ImuSample& imu) {
   predictTo(imu.stamp);
   const double dt = imu.stamp - last_imu_stamp_;
   last_imu_stamp_ = imu.stamp;
+  const Vector3d previous_omega = omega_;
   omega_ = imu.angular_velocity_frd - gyro_bias_;
   Vector3d omega_c = Vector3d::Zero();
   const Vector3d model_accel =
       params_.compensate_model_acceleration
-          ? modelAcceleration(y_, thrust_.at(imu.stamp).head<3>(), params_.model)
+          ? modelAcceleration(y_, attitude_.toRotationMatrix(), thrust_.at(imu.stamp).head<3>(),
+                              params_.model)
           : Vector3d::Zero();
   const Vector3d gravity_frd = model_accel - imu.specific_force_frd;  // = R^T (0, 0, g)
   if (std::abs(gravity_frd.norm() - params_.gravity_mps2) <= params_.max_accel_deviation_mps2) {
@@ -141,7 +153,13 @@ void MbcfFilter::processImu(const ImuSample& imu) {
     omega_c = correction(gravity_frd.normalized(), v_hat, params_.k_accel);
   }
   const double hold = std::min(std::max(dt, 0.0), params_.max_correction_interval_s);
-  attitude_ = (attitude_ * quatExp(omega_ * hold)).normalized();
+  if (dt > params_.max_correction_interval_s) {
+    // An IMU gap: the boat kept turning, so the whole gap is integrated with the mean of the
+    // rates at both ends (a steady turn comes out right); only the correction stays capped.
+    attitude_ = (attitude_ * quatExp(0.5 * (previous_omega + omega_) * dt)).normalized();
+  } else {
+    attitude_ = (attitude_ * quatExp(omega_ * hold)).normalized();
+  }
   applyCorrection(omega_c, hold);
 }
 
@@ -154,6 +172,7 @@ void MbcfFilter::processCompass(const CompassSample& compass) {
     init_compass_ = compass;
     have_compass_ = true;
     tryInitialize(compass.stamp);
+    last_compass_heading_ = compass.heading;
     last_compass_stamp_ = compass.stamp;
     have_compass_stamp_ = true;
     return;
@@ -170,10 +189,14 @@ void MbcfFilter::processCompass(const CompassSample& compass) {
   counters.last_innovation.assign(1, residual);
   counters.last_nis = residual * residual / s;
   const bool passes_gate = counters.last_nis <= frontend_.compass_gate_chi2;
+  // A noisy compass never repeats a reading bit for bit while the boat moves enough to fail the
+  // gate: a repeated gated reading is a stuck (frozen) compass, never a reason to re-acquire.
+  const bool repeated = have_compass_stamp_ && compass.heading == last_compass_heading_;
+  last_compass_heading_ = compass.heading;
   if (passes_gate) consecutive_compass_gated_ = 0;
-  if (!passes_gate && consecutive_compass_gated_ < kMaxConsecutiveCompassGated) {
+  if (!passes_gate && (repeated || consecutive_compass_gated_ < kMaxConsecutiveCompassGated)) {
     ++counters.rejected_gate;
-    ++consecutive_compass_gated_;
+    if (!repeated) ++consecutive_compass_gated_;
     return;
   }
   ++counters.accepted;  // within the gate, or re-acquiring until a heading passes it again
@@ -202,11 +225,10 @@ void MbcfFilter::processGps(const GpsSample& gps) {
   const Matrix3d r_att = attitude_.toRotationMatrix();
   const Vector3d innovation =
       gps.antenna_position_ned - predictGps(y_, r_att, frontend_.gps_lever_arm_frd);
-  Eigen::Matrix3d r = 0.5 * (gps.covariance_ned + gps.covariance_ned.transpose());
-  r.diagonal() = r.diagonal().cwiseMax(frontend_.gps_min_variance_m2);
   const Eigen::Matrix<double, 3, kDim> h = gpsJacobian();
+  Eigen::Matrix3d r;
+  if (!gateGps<kDim>(gps, innovation, h, 0, &covariance_, &r)) return;
   const Eigen::Matrix3d s = h * covariance_ * h.transpose() + r;
-  if (!gateAndRecord<3>(Sensor::kGps, innovation, s, frontend_.gps_gate_chi2)) return;
   const Eigen::Matrix<double, kDim, 3> pht = covariance_ * h.transpose();
   const Eigen::Matrix<double, kDim, 3> k = pht * s.inverse();
   y_ += k * innovation;
@@ -224,18 +246,18 @@ void MbcfFilter::processThrust(const ThrustSample& thrust) {
 NavState MbcfFilter::state() const {
   NavState s;
   s.stamp = time_;
-  s.position_ned = y_.head<3>();
+  s.position_ned = y_.segment<3>(kPos);
   s.orientation_ned_frd = attitude_;
-  s.velocity_frd = y_.tail<3>();
+  s.velocity_frd = y_.segment<3>(kVel);
   s.angular_velocity_frd = omega_;
   s.gyro_bias_frd = gyro_bias_;
   s.pose_covariance.setZero();
-  s.pose_covariance.block<3, 3>(0, 0) = covariance_.block<3, 3>(0, 0);
+  s.pose_covariance.block<3, 3>(0, 0) = covariance_.block<3, 3>(kPos, kPos);
   // The CF carries no covariance; the configured attitude accuracy is reported instead.
   s.pose_covariance.diagonal().tail<3>().setConstant(params_.reported_attitude_std_rad *
                                                      params_.reported_attitude_std_rad);
   s.twist_covariance.setZero();
-  s.twist_covariance.block<3, 3>(0, 0) = covariance_.block<3, 3>(3, 3);
+  s.twist_covariance.block<3, 3>(0, 0) = covariance_.block<3, 3>(kVel, kVel);
   s.twist_covariance.diagonal().tail<3>().setConstant(params_.reported_angular_rate_std_radps *
                                                       params_.reported_angular_rate_std_radps);
   return s;

@@ -113,6 +113,15 @@ Mb3dParams loadMb3dParams(asv_common::StrictConfig& c) {
   p.initial_roll_pitch_std_rad = c.getDouble("initial.roll_pitch_std_rad", 1e-4, M_PI);
   p.initial_yaw_std_rad = c.getDouble("initial.yaw_std_rad", 1e-4, M_PI);
   p.initial_gyro_bias_std_radps = c.getDouble("initial.gyro_bias_std_radps", 1e-6, 1.0);
+  p.environment_force = loadEnvironmentForceParams(c);
+  return p;
+}
+
+EnvironmentForceParams loadEnvironmentForceParams(asv_common::StrictConfig& c) {
+  EnvironmentForceParams p;
+  p.enabled = c.getBool("environment_force.enabled");
+  p.random_walk_n_per_sqrt_s = c.getDouble("environment_force.random_walk_n_per_sqrt_s", 0.0, 1e3);
+  p.initial_std_n = c.getDouble("environment_force.initial_std_n", 1e-3, 1e4);
   return p;
 }
 
@@ -132,6 +141,7 @@ MbcfParams loadMbcfParams(asv_common::StrictConfig& c) {
   p.reported_angular_rate_std_radps = c.getDouble("cf.reported_angular_rate_std_radps", 1e-6, 10.0);
   p.initial_position_std_m = c.getDouble("initial.position_std_m", 1e-3, 1e4);
   p.initial_velocity_std_mps = c.getDouble("initial.velocity_std_mps", 1e-3, 100.0);
+  p.environment_force = loadEnvironmentForceParams(c);
   return p;
 }
 

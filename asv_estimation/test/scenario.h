@@ -79,10 +79,12 @@ inline Scenario constantTurnScenario(double duration, SensorSimulator* sim) {
 }
 
 /// Fossen truth integrated at 1 ms; sampled every 10 ms.
-inline Scenario fossenScenario(double duration, SensorSimulator* sim,
-                               ThrustProfile profile = ThrustProfile::kSlowTurns) {
+inline Scenario fossenScenario(
+    double duration, SensorSimulator* sim, ThrustProfile profile = ThrustProfile::kSlowTurns,
+    const Eigen::Vector2d& environment_force_ned = Eigen::Vector2d::Zero()) {
   FossenTruth model;
   model.profile = profile;
+  model.environment_force_ned = environment_force_ned;
   model.x(5) = 0.4;  // initial yaw [rad]
   auto samples = std::make_shared<std::vector<Truth>>();
   const int n = static_cast<int>(std::lround(duration * 100.0));

@@ -88,7 +88,9 @@ struct FossenTruth {
       (Eigen::Matrix<double, 6, 1>() << 80.0, 1000.0, 900.0, 0.5, 0.5, 200.0).finished();
   double gz = 600.0, gphi = 70.0, gtheta = 70.0;
   double wave_roll_torque = 1.5, wave_pitch_torque = 1.0, wave_heave_force = 20.0;  // [N m], [N]
-  Eigen::Matrix<double, 12, 1> x = Eigen::Matrix<double, 12, 1>::Zero();            // eta, nu
+  // Steady push of wind and current on the hull, world frame north/east [N].
+  Eigen::Vector2d environment_force_ned = Eigen::Vector2d::Zero();
+  Eigen::Matrix<double, 12, 1> x = Eigen::Matrix<double, 12, 1>::Zero();  // eta, nu
   double t = 0.0;
 
   /// Thrust [N] of port and starboard at t: steady forward push with a slow differential,
@@ -120,9 +122,12 @@ struct FossenTruth {
   Eigen::Matrix<double, 6, 1> nuDot(const Eigen::Matrix<double, 12, 1>& s, double time) const {
     const Eigen::Vector3d v = s.segment<3>(6), w = s.segment<3>(9);
     const Eigen::Matrix<double, 6, 1> tau = thrustWrench(thrust(time)) + wave(time);
+    const Eigen::Vector3d environment_frd =
+        zyx(s(3), s(4), s(5)).transpose() *
+        Eigen::Vector3d(environment_force_ned.x(), environment_force_ned.y(), 0.0);
     Eigen::Matrix<double, 6, 1> out;
-    out.head<3>() = (tau.head<3>() - m * w.cross(v) - damping.head<3>().cwiseProduct(v) -
-                     Eigen::Vector3d(0.0, 0.0, gz * s(2))) /
+    out.head<3>() = (tau.head<3>() + environment_frd - m * w.cross(v) -
+                     damping.head<3>().cwiseProduct(v) - Eigen::Vector3d(0.0, 0.0, gz * s(2))) /
                     m;
     const Eigen::Vector3d iw = inertia.cwiseProduct(w);
     out.tail<3>() = (tau.tail<3>() - w.cross(iw) - damping.tail<3>().cwiseProduct(w) -

@@ -93,6 +93,55 @@ TEST(MbcfFilter, TracksFossenTruthWithWaves) {
   EXPECT_LT(st.position_nees, 6.0);
 }
 
+// A steady 25 N push (wind on the hull and a little current) that Table 1's model does not know:
+// the environmental-force state finds it from the GPS track. Without it the model's velocity is
+// biased by ~F / D and the position lags the GPS, while the covariance claims otherwise (NEES).
+TEST(AllFilters, EnvironmentForceStateFindsASteadyPushAndKeepsTheFilterConsistent) {
+  const Eigen::Vector2d push_ned(20.0, -15.0);  // [N]
+  struct Outcome {
+    RunStats mb3d, mbcf;
+    Eigen::Vector2d mb3d_force, mbcf_force;
+  };
+  auto runBoth = [&](bool enabled) {
+    SensorSimulator sim;
+    const Scenario sc =
+        test::fossenScenario(240.0, &sim, test::ThrustProfile::kSlowTurns, push_ned);
+    Mb3dParams mb3d;
+    mb3d.frontend.gps_lever_arm_frd = sim.lever_frd;
+    mb3d.environment_force.enabled = enabled;
+    MbcfParams mbcf;
+    mbcf.frontend.gps_lever_arm_frd = sim.lever_frd;
+    mbcf.environment_force.enabled = enabled;
+    Mb3dFilter f3(mb3d);
+    MbcfFilter fc(mbcf);
+    Outcome o;
+    o.mb3d = test::run(&f3, sc, 120.0, [](const Mb3dFilter& f) { return f.covariance(); });
+    o.mbcf = test::run(&fc, sc, 120.0, [](const MbcfFilter& f) { return f.covariance(); });
+    print(enabled ? "mb3d, force state" : "mb3d, paper model", o.mb3d);
+    print(enabled ? "mbcf, force state" : "mbcf, paper model", o.mbcf);
+    o.mb3d_force = f3.x().segment<2>(Mb3dFilter::kEnvForce);
+    o.mbcf_force = fc.y().segment<2>(MbcfFilter::kEnvForce);
+    return o;
+  };
+  const Outcome with = runBoth(true), without = runBoth(false);
+  std::printf("estimated push: mb3d (%.1f, %.1f) N, mbcf (%.1f, %.1f) N, true (%.1f, %.1f) N\n",
+              with.mb3d_force.x(), with.mb3d_force.y(), with.mbcf_force.x(), with.mbcf_force.y(),
+              push_ned.x(), push_ned.y());
+  EXPECT_LT((with.mb3d_force - push_ned).norm(), 3.0);
+  EXPECT_LT((with.mbcf_force - push_ned).norm(), 3.0);
+  EXPECT_EQ(without.mb3d_force.norm(), 0.0);  // disabled: the paper's model, the force stays zero
+  EXPECT_EQ(without.mbcf_force.norm(), 0.0);
+  EXPECT_EQ(with.mb3d.covariance_failures, 0);  // (disabled, P's force block is zero by design)
+  EXPECT_EQ(with.mbcf.covariance_failures, 0);
+  for (const auto& pair :
+       {std::make_pair(with.mb3d, without.mb3d), std::make_pair(with.mbcf, without.mbcf)}) {
+    EXPECT_LT(pair.first.position_rms, 0.6 * pair.second.position_rms);
+    EXPECT_LT(pair.first.velocity_rms, 0.75 * pair.second.velocity_rms);
+    EXPECT_LT(pair.first.position_nees, 3.0);   // 3 dof: consistent
+    EXPECT_GT(pair.second.position_nees, 6.0);  // the biased model is over-confident
+  }
+}
+
 TEST(MbcfFilter, ThrustCompensationImprovesTiltUnderAcceleration) {
   // Thrust steps 0 <-> 2 x 60 N every 6 s: surge accelerations up to 0.77 m/s^2 would tilt the
   // uncompensated gravity direction by up to 4.5 deg.

@@ -141,7 +141,7 @@ TEST(Frontend, MbcfCompassOutlierIsGatedButAPersistentOffsetIsReacquired) {
     t += 0.1;
     CompassSample c;
     c.stamp = t;
-    c.heading = wrapAngle(true_heading + 1.0);
+    c.heading = wrapAngle(true_heading + 1.0 + 1e-3 * (k % 2));  // alive: readings differ
     c.variance = 4e-4;
     filter.addCompass(c);
   }
@@ -149,6 +149,60 @@ TEST(Frontend, MbcfCompassOutlierIsGatedButAPersistentOffsetIsReacquired) {
   // The two accepted ones turned the CF towards the compass (k_P k_c / 2 sin(1) 0.1 s each).
   const double yaw = eulerFromRotation(filter.attitude().toRotationMatrix()).z();
   EXPECT_GT(wrapAngle(yaw - true_heading), 0.05);
+}
+
+TEST(Frontend, MbcfNeverReacquiresAStuckCompass) {
+  test::SensorSimulator sim;
+  const test::Scenario sc = test::fossenScenario(5.0, &sim);
+  MbcfParams params;
+  params.frontend.reorder_buffer_s = 0.0;
+  MbcfFilter filter(params);
+  for (const auto& e : sc.events) test::feed(&filter, e);
+  ASSERT_TRUE(filter.initialized());
+  const std::uint64_t gated = filter.counters(Sensor::kCompass).rejected_gate;
+  const double true_heading = sc.truth(5.0).euler.z();
+  const double yaw_before = eulerFromRotation(filter.attitude().toRotationMatrix()).z();
+  // A frozen compass 1 rad off repeats the same reading: gated every time, the CF untouched.
+  double t = 5.0;
+  for (int k = 0; k < 30; ++k) {
+    t += 0.1;
+    CompassSample c;
+    c.stamp = t;
+    c.heading = wrapAngle(true_heading + 1.0);
+    c.variance = 4e-4;
+    filter.addCompass(c);
+  }
+  EXPECT_EQ(filter.counters(Sensor::kCompass).rejected_gate, gated + 30);
+  const double yaw = eulerFromRotation(filter.attitude().toRotationMatrix()).z();
+  EXPECT_LT(std::abs(wrapAngle(yaw - yaw_before)), 1e-3);
+}
+
+TEST(Frontend, GpsIsReacquiredAfterARunOfGatedFixes) {
+  // After an outage the filter may be far off with a small covariance; a persistent GPS offset
+  // is then followed again after kGpsReacquireAfterGated gated fixes instead of being locked out.
+  test::SensorSimulator sim;
+  const test::Scenario sc = test::fossenScenario(6.0, &sim);
+  Mb3dParams params;
+  params.frontend.gps_lever_arm_frd = sim.lever_frd;
+  params.frontend.reorder_buffer_s = 0.0;
+  Mb3dFilter filter(params);
+  const Eigen::Vector3d offset(25.0, -10.0, 0.0);  // [m] where the boat really is, seen late
+  std::uint64_t gated_before = 0;
+  for (const auto& e : sc.events) {
+    if (e.sensor == Sensor::kGps && e.stamp > 3.0) {
+      if (gated_before == 0) gated_before = filter.counters(Sensor::kGps).rejected_gate + 1;
+      GpsSample g = e.gps;
+      g.antenna_position_ned += offset;
+      filter.addGps(g);
+    } else {
+      test::feed(&filter, e);
+    }
+  }
+  ASSERT_GT(gated_before, 0u);
+  EXPECT_EQ(filter.counters(Sensor::kGps).rejected_gate,
+            gated_before - 1 + static_cast<std::uint64_t>(Estimator::kGpsReacquireAfterGated - 1));
+  const Eigen::Vector3d error = filter.state().position_ned - (sc.truth(6.0).position_ned + offset);
+  EXPECT_LT(error.head<2>().norm(), 1.0);
 }
 
 TEST(Frontend, CorruptConfigurationFileIsAClearError) {
@@ -165,11 +219,40 @@ TEST(Frontend, ForwardTimeJumpResetsAndReinitializes) {
   IcFilter filter(params);
   for (const auto& e : sc.events) test::feed(&filter, e);
   ASSERT_TRUE(filter.initialized());
+  // A bag played after a pause: the first measurements of the new timeline are held back until
+  // kTimelineConfirmations of them agree, then the filter restarts there.
   ImuSample late = sc.events.back().imu;
-  late.stamp += 100.0;  // a bag played after a pause
+  late.stamp += 100.0;
+  for (int k = 1; k < Estimator::kTimelineConfirmations; ++k) {
+    EXPECT_FALSE(filter.addImu(late));
+    late.stamp += 0.01;
+  }
+  EXPECT_EQ(filter.resets(), 0u);
+  EXPECT_TRUE(filter.initialized());
   EXPECT_TRUE(filter.addImu(late));
   EXPECT_EQ(filter.resets(), 1u);
   EXPECT_FALSE(filter.initialized());
+  EXPECT_EQ(filter.counters(Sensor::kImu).rejected_out_of_order,
+            static_cast<std::uint64_t>(Estimator::kTimelineConfirmations - 1));
+}
+
+TEST(Frontend, OneStrayStampHoursAheadIsRejectedAndDoesNotMoveTheTimeline) {
+  test::SensorSimulator sim;
+  const test::Scenario sc = test::constantTurnScenario(3.0, &sim);
+  IcFilter filter{IcParams()};
+  for (const auto& e : sc.events) test::feed(&filter, e);
+  ASSERT_TRUE(filter.initialized());
+  ImuSample stray = sc.events.back().imu;
+  stray.stamp += 3.0 * 3600.0;
+  EXPECT_FALSE(filter.addImu(stray));
+  EXPECT_EQ(filter.counters(Sensor::kImu).rejected_out_of_order, 1u);
+  // The next in-timeline sample is fused as if the stray one had never come.
+  ImuSample next = sc.events.back().imu;
+  next.stamp += 0.01;
+  EXPECT_TRUE(filter.addImu(next));
+  filter.flush();
+  EXPECT_EQ(filter.resets(), 0u);
+  EXPECT_NEAR(filter.state().stamp, next.stamp, 1e-12);
 }
 
 TEST(Frontend, RejectsThrustOfWrongSizeOrAbsurdValue) {

@@ -204,8 +204,8 @@ TEST(RegressionSim, WindyScenarioMeetsPaperFigures) {
               "ic e_vel improvement over GPS", r.improvementOverGps("e_vel", "ic"), 0.50);
     // Eq. 5: no filter worse than the raw GPS.
     for (const std::string f : {"ic", "mb3d", "mbcf"}) {
-      criterion(kReportedOnly, summary(r, "e_pos", f).median <= gps_pos, seed,
-                f + " median e_pos [m]", summary(r, "e_pos", f).median, gps_pos);
+      criterion(kAsserted, summary(r, "e_pos", f).median <= gps_pos, seed, f + " median e_pos [m]",
+                summary(r, "e_pos", f).median, gps_pos);
       criterion(kAsserted, kRadToDeg * summary(r, "e_yaw", f).rms <= 2.0, seed,
                 f + " rms heading [deg]", kRadToDeg * summary(r, "e_yaw", f).rms, 2.0);
     }

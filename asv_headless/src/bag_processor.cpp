@@ -227,6 +227,12 @@ ProcessSummary BagProcessor::run() {
               sweeps_refused = 0, sweeps_extending = 0;
   std::map<std::string, std::size_t> rejection_reasons;
   std::vector<double> icp_correction_m;
+  // Accepted registrations (position and its covariance in the map frame) for
+  // asv_map_anchoring's anchor_session, and the stamp of the sweep that started a new map.
+  std::ostringstream registrations_csv;
+  registrations_csv << "t,x,y,z,cov_xx,cov_xy,cov_xz,cov_yy,cov_yz,cov_zz\n"
+                    << std::setprecision(17);
+  double map_started_at_s = std::numeric_limits<double>::quiet_NaN();
 
   auto processSweeps = [&]() {
     for (la::Sweep& sweep : assembler->takeSweeps()) {
@@ -250,7 +256,10 @@ ProcessSummary BagProcessor::run() {
         ++rejection_reasons["refused: " + out.error];
         continue;
       }
-      if (out.map_initialised) continue;
+      if (out.map_initialised) {
+        map_started_at_s = cloud->header.stamp.toSec();
+        continue;
+      }
       if (!out.registration.accepted) {
         ++registrations_rejected;
         if (out.extended_unregistered) ++sweeps_extending;
@@ -259,6 +268,13 @@ ProcessSummary BagProcessor::run() {
       }
       ++registrations_accepted;
       icp_correction_m.push_back(out.registration.correction_translation_m);
+      {
+        const Eigen::Vector3d p = out.corrected_pose.translation();
+        const auto& c = out.registration.covariance;  // translation block first
+        registrations_csv << cloud->header.stamp.toSec() << ',' << p.x() << ',' << p.y() << ','
+                          << p.z() << ',' << c(0, 0) << ',' << c(0, 1) << ',' << c(0, 2) << ','
+                          << c(1, 1) << ',' << c(1, 2) << ',' << c(2, 2) << '\n';
+      }
       if (o.write_bag) {
         nav_msgs::Odometry icp;
         icp.header.stamp = cloud->header.stamp;
@@ -508,6 +524,12 @@ ProcessSummary BagProcessor::run() {
     const auto static_idx = map.staticIndices();
     const auto dynamic_idx = map.dynamicIndices();
     mm::saveMap(map, o.output_dir + "/map.pcd");
+    ae::writeFileAtomically(o.output_dir + "/registrations.csv", registrations_csv.str());
+    if (std::isfinite(map_started_at_s)) {
+      std::ostringstream started;
+      started << std::setprecision(17) << map_started_at_s << '\n';
+      ae::writeFileAtomically(o.output_dir + "/map_started_at.txt", started.str());
+    }
     mm::saveMap(map, o.output_dir + "/map_static.pcd", &static_idx);
     mm::saveMap(map, o.output_dir + "/map_dynamic.pcd", &dynamic_idx);
     md << "\n## Map\n\n"

@@ -29,6 +29,11 @@ class IcFilter : public Estimator {
   using Covariance = Eigen::Matrix<double, kDim, kDim>;
   // Offsets of the error-state blocks.
   static constexpr int kP = 0, kTheta = 3, kV = 6, kBg = 9, kBa = 12;
+  // IMU gaps: after kImuStaleAfterS without a sample the held input is uncertain by these
+  // (rocking rate and acceleration of a boat in waves; see predictTo).
+  static constexpr double kImuStaleAfterS = 0.05;   // [s] 5 samples at 100 Hz
+  static constexpr double kHeldGyroStdRadps = 0.1;  // [rad/s]
+  static constexpr double kHeldAccelStdMps2 = 1.0;  // [m/s^2]
 
   explicit IcFilter(const IcParams& params);
 

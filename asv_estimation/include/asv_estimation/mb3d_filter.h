@@ -2,10 +2,13 @@
 // (antenna lever arm), compass and gyroscope (omega = nu_2 + b_g) as updates. Accelerometers are
 // not used, as in the paper.
 //
-// State x (15) = [eta (6), nu (6), b_g (3)]:
+// State x (17) = [eta (6), nu (6), b_g (3), b_e (2)]:
 //   eta = [north, east, down [m] (NED), roll phi, pitch theta, yaw psi [rad] (ZYX)],
 //   nu  = [u, v, w [m/s], p, q, r [rad/s]] in the body frame (FRD) at the CoG,
-//   b_g = gyroscope bias [rad/s].
+//   b_g = gyroscope bias [rad/s],
+//   b_e = environmental force north, east [N] (wind, current, wave drift; a random walk, see
+//         EnvironmentForceParams), entering Eq. 2 as tau + R^T (b_e, 0); zero and frozen when
+//         disabled.
 // Restoring force: the paper's G_z acts on eta_z measured from the equilibrium, so the model
 // uses g_z = G_z (down - equilibrium_down_m); equilibrium_down_m is the CoG's down coordinate at
 // rest in the world frame (configuration, 0 when the world origin sits at the resting CoG depth).
@@ -22,10 +25,10 @@ namespace asv_estimation {
 
 class Mb3dFilter : public Estimator {
  public:
-  static constexpr int kDim = 15;
+  static constexpr int kDim = 17;
   using StateVector = Eigen::Matrix<double, kDim, 1>;
   using Covariance = Eigen::Matrix<double, kDim, kDim>;
-  static constexpr int kPos = 0, kEuler = 3, kLinVel = 6, kAngVel = 9, kBias = 12;
+  static constexpr int kPos = 0, kEuler = 3, kLinVel = 6, kAngVel = 9, kBias = 12, kEnvForce = 15;
 
   explicit Mb3dFilter(const Mb3dParams& params);
 
@@ -85,6 +88,9 @@ class Mb3dFilter : public Estimator {
 /// d(R(Theta) v)/dTheta for ZYX Euler angles: columns are d/droll, d/dpitch, d/dyaw.
 Eigen::Matrix3d rotatedVectorEulerJacobian(double roll, double pitch, double yaw,
                                            const Eigen::Vector3d& v);
+/// d(R(Theta)^T v)/dTheta: a world-frame vector seen in the body frame.
+Eigen::Matrix3d inverseRotatedVectorEulerJacobian(double roll, double pitch, double yaw,
+                                                  const Eigen::Vector3d& v);
 /// d(T(Theta) w)/dTheta (the yaw column is zero).
 Eigen::Matrix3d eulerRateEulerJacobian(double roll, double pitch, const Eigen::Vector3d& w);
 

@@ -8,9 +8,12 @@
 // from the 1-D compass (the measured heading combined with the current roll and pitch). Each
 // correction is applied when its sensor sample arrives, held over its own sample interval.
 //
-// Translation: EKF on y (6) = [p (NED) [m], nu_1 = (u, v, w) (FRD) [m/s]] with the translational
-// part of Fossen's model (Eq. 2) driven by the CF attitude and rate:
-//   p_dot = R_hat nu_1,  m nu_1_dot = tau_1 - m omega x nu_1 - D_1 nu_1 - (0, 0, G_z (down - eq)).
+// Translation: EKF on y (8) = [p (NED) [m], nu_1 = (u, v, w) (FRD) [m/s], b_e (north, east) [N]]
+// with the translational part of Fossen's model (Eq. 2) driven by the CF attitude and rate:
+//   p_dot = R_hat nu_1,
+//   m nu_1_dot = tau_1 + R_hat^T (b_e, 0) - m omega x nu_1 - D_1 nu_1 - (0, 0, G_z (down - eq)),
+// b_e the environmental force (wind, current, wave drift) as a random walk (EnvironmentForceParams;
+// zero and frozen when disabled).
 // GPS (with lever arm) updates it. Yaw rate comes from the gyro through the CF.
 #pragma once
 
@@ -24,7 +27,8 @@ namespace asv_estimation {
 
 class MbcfFilter : public Estimator {
  public:
-  static constexpr int kDim = 6;
+  static constexpr int kDim = 8;
+  static constexpr int kPos = 0, kVel = 3, kEnvForce = 6;
   using StateVector = Eigen::Matrix<double, kDim, 1>;
   using Covariance = Eigen::Matrix<double, kDim, kDim>;
 
@@ -60,8 +64,10 @@ class MbcfFilter : public Estimator {
   /// Mahony correction omega_c for measured directions v and estimates v_hat (body frame).
   static Eigen::Vector3d correction(const Eigen::Vector3d& v, const Eigen::Vector3d& v_hat,
                                     double weight);
-  /// Specific force [m/s^2] (FRD) the model predicts, without gravity: (tau_1 - D_1 nu_1 - g_z)/m.
-  static Eigen::Vector3d modelAcceleration(const StateVector& y, const Eigen::Vector3d& force_frd,
+  /// Specific force [m/s^2] (FRD) the model predicts, without gravity:
+  /// (tau_1 + R^T b_e - D_1 nu_1 - g_z) / m.
+  static Eigen::Vector3d modelAcceleration(const StateVector& y, const Eigen::Matrix3d& r_ned_frd,
+                                           const Eigen::Vector3d& force_frd,
                                            const BoatModelParams& model);
 
  protected:
@@ -89,6 +95,7 @@ class MbcfFilter : public Estimator {
   Covariance covariance_ = Covariance::Identity();
   double last_imu_stamp_ = 0.0;
   double last_compass_stamp_ = 0.0;
+  double last_compass_heading_ = 0.0;  // [rad] last reading, to tell a stuck compass
   bool have_compass_stamp_ = false;
   bool have_gps_ = false, have_compass_ = false, have_imu_ = false;
   GpsSample init_gps_;

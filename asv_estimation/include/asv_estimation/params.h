@@ -70,6 +70,17 @@ struct BoatModelParams {
   std::vector<ThrusterGeometry> thrusters = defaultThrusters();
 };
 
+/// Slowly varying environmental force on the hull in the world frame: wind, current and wave
+/// drift, Fossen's bias b (Fossen & Strand 1999), horizontal north/east components, as a random
+/// walk. Without it an unmodelled steady force (6 m/s of wind pushes the boat by ~0.3 m/s) makes
+/// the model's velocity wrong for as long as it blows and the position lag the GPS by metres.
+/// Disabled, the filters are exactly the paper's (the state is kept and stays zero).
+struct EnvironmentForceParams {
+  bool enabled = true;
+  double random_walk_n_per_sqrt_s = 0.5;  // [N/sqrt(s)] how fast the force may change
+  double initial_std_n = 20.0;            // [N] prior on each component at initialization
+};
+
 /// Model-based 3-D filter.
 struct Mb3dParams {
   FrontendParams frontend;
@@ -82,6 +93,7 @@ struct Mb3dParams {
   double initial_roll_pitch_std_rad = 0.05;
   double initial_yaw_std_rad = 0.1;
   double initial_gyro_bias_std_radps = 0.01;
+  EnvironmentForceParams environment_force;
 };
 
 /// Complementary attitude filter + reduced model-based EKF.
@@ -100,6 +112,7 @@ struct MbcfParams {
   double reported_angular_rate_std_radps = 0.02;  // [rad/s] rate accuracy put in the odometry
   double initial_position_std_m = 2.0;
   double initial_velocity_std_mps = 0.5;
+  EnvironmentForceParams environment_force;
 };
 
 /// World frame and output settings of the ROS wrappers (kept ROS-free so that the headless
@@ -124,6 +137,7 @@ BoatModelParams loadBoatModelParams(asv_common::StrictConfig& config);
 IcParams loadIcParams(asv_common::StrictConfig& config);
 Mb3dParams loadMb3dParams(asv_common::StrictConfig& config);
 MbcfParams loadMbcfParams(asv_common::StrictConfig& config);
+EnvironmentForceParams loadEnvironmentForceParams(asv_common::StrictConfig& config);
 OutputParams loadOutputParams(asv_common::StrictConfig& config);
 
 }  // namespace asv_estimation

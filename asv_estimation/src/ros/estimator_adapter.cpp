@@ -129,7 +129,7 @@ asv_msgs::EstimatorStatusPtr EstimatorAdapter::status(const ros::Time& stamp) co
   status->initialized = filter_->initialized();
   for (std::size_t i = 0; i < kSensorCount; ++i) {
     const Sensor sensor = static_cast<Sensor>(i);
-    if (sensor == Sensor::kThrusters && thruster_names_.empty()) continue;
+    if (sensor == Sensor::kThrusters && !usesThrusters()) continue;
     const SensorCounters& c = filter_->counters(sensor);
     asv_msgs::SensorStatus s;
     s.sensor = sensorName(sensor);

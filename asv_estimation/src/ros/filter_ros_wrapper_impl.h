@@ -9,6 +9,7 @@
 #include "asv_estimation/mb3d_filter.h"
 #include "asv_estimation/mbcf_filter.h"
 #include "asv_estimation/ros/estimator_adapter.h"
+#include "asv_estimation/ros/estimator_diagnostics.h"
 
 #include <asv_msgs/EstimatorStatus.h>
 #include <diagnostic_updater/diagnostic_updater.h>
@@ -151,26 +152,7 @@ struct FilterRosWrapper<FilterT>::Impl {
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
     // Called from diagnostics.update() inside onStatusTimer (mutex held).
-    const Estimator& filter = adapter->filter();
-    if (!adapter->mounted()) {
-      stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "sensor mounting missing in TF");
-    } else if (!filter.initialized()) {
-      stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "waiting for GPS and compass");
-    } else {
-      stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "tracking");
-    }
-    for (std::size_t i = 0; i < kSensorCount; ++i) {
-      const Sensor sensor = static_cast<Sensor>(i);
-      const SensorCounters& c = filter.counters(sensor);
-      const std::string n = sensorName(sensor);
-      stat.add(n + " accepted", c.accepted);
-      stat.add(n + " rejected invalid", c.rejected_invalid);
-      stat.add(n + " rejected out of order", c.rejected_out_of_order);
-      stat.add(n + " rejected gate", c.rejected_gate);
-      stat.add(n + " last NIS", c.last_nis);
-    }
-    stat.add("messages dropped without mounting", adapter->unmountedDrops());
-    stat.add("resets", filter.resets());
+    diagnostic_builder.fill(*adapter, &stat);
   }
 
   ros::NodeHandle nh, pnh;
@@ -181,6 +163,7 @@ struct FilterRosWrapper<FilterT>::Impl {
   tf2_ros::TransformBroadcaster tf_broadcaster;
   diagnostic_updater::Updater diagnostics;
   std::unique_ptr<EstimatorAdapter> adapter;
+  EstimatorDiagnostics diagnostic_builder;
   ros::Publisher odometry_pub, status_pub;
   ros::Subscriber imu_sub, gps_sub, compass_sub, thrust_sub;
   ros::Timer status_timer;

@@ -1,6 +1,7 @@
 #include "ros_conversions.h"
 
 #include <cmath>
+#include <limits>
 
 namespace asv_estimation {
 namespace ros_conversions {
@@ -44,6 +45,13 @@ CompassSample compassFromMsg(const asv_msgs::CompassHeading& msg, double mount_y
                              double magnetic_declination, double grid_convergence) {
   CompassSample s;
   s.stamp = msg.header.stamp.toSec();
+  // The message promises [-pi, pi); a reading beyond one turn is corrupt, not a heading to wrap
+  // (wrapped, 100 rad would become a plausible -0.53 rad): the core rejects the NaN as invalid.
+  if (!(std::abs(msg.heading) <= 2.0 * M_PI)) {
+    s.heading = std::numeric_limits<double>::quiet_NaN();
+    s.variance = msg.variance;
+    return s;
+  }
   double heading = msg.heading;
   if (!msg.true_north) heading += magnetic_declination;
   heading += grid_convergence;

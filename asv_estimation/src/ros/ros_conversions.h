@@ -29,7 +29,8 @@ ImuSample imuFromMsg(const sensor_msgs::Imu& msg, const Eigen::Quaterniond& q_ba
 GpsSample gpsFromMsg(const sensor_msgs::NavSatFix& msg, const GeodeticConverter& converter);
 
 /// Body heading of a compass message: mounting yaw from TF, declination for magnetic headings,
-/// grid convergence of the world frame.
+/// grid convergence of the world frame. A reading beyond +-2 pi (or NaN/Inf) gives a NaN heading,
+/// which the core rejects as invalid.
 CompassSample compassFromMsg(const asv_msgs::CompassHeading& msg, double mount_yaw_flu,
                              double magnetic_declination, double grid_convergence);
 

@@ -54,6 +54,8 @@ class EstimatorAdapter {
   const Estimator& filter() const { return *filter_; }
   const OutputParams& output() const { return output_; }
   void setPublishTf(bool publish) { output_.publish_tf = publish; }
+  /// False for filters that ignore thruster commands (IC).
+  bool usesThrusters() const { return !thruster_names_.empty(); }
   /// True when every sensor's mounting has been found.
   bool mounted() const;
   /// Messages dropped because their sensor's mounting was unknown.
