@@ -73,12 +73,23 @@ target_compile_definitions(bench_${PROJECT_NAME} PRIVATE
   ASV_SHARED_DIR_DEFAULT="${CMAKE_CURRENT_SOURCE_DIR}/../../shared"
   ASV_PACKAGE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
+# Scaling series 10k..10M map points (registration, P(dynamic) update, peak memory; each size in
+# a fresh child process), table + CSV; plotted by scripts/plot_scaling.py. Not a test.
+add_executable(bench_${PROJECT_NAME}_scaling bench/bench_map_scaling.cpp test/test_scenes.cpp)
+target_include_directories(bench_${PROJECT_NAME}_scaling PRIVATE test)
+target_link_libraries(bench_${PROJECT_NAME}_scaling ${PROJECT_NAME}_core benchmark::benchmark)
+target_compile_definitions(bench_${PROJECT_NAME}_scaling PRIVATE
+  ASV_SHARED_DIR_DEFAULT="${CMAKE_CURRENT_SOURCE_DIR}/../../shared")
+
 install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelet ${PROJECT_NAME}_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS bench_${PROJECT_NAME} map_change_report map_maintenance_node
+install(TARGETS bench_${PROJECT_NAME} bench_${PROJECT_NAME}_scaling map_change_report
+  map_maintenance_node
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+catkin_install_python(PROGRAMS scripts/plot_scaling.py
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
@@ -90,11 +101,16 @@ if(CATKIN_ENABLE_TESTING)
     ASV_SHARED_DIR_DEFAULT="${CMAKE_CURRENT_SOURCE_DIR}/../../shared"
     ASV_PACKAGE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   foreach(_test test_kd_tree test_icp_synthetic test_icp_real test_dynamic test_map_io test_config
-      test_maintainer)
+      test_maintainer test_dynamic_reuse)
     catkin_add_gtest(${PROJECT_NAME}_${_test} test/${_test}.cpp test/test_scenes.cpp)
     target_link_libraries(${PROJECT_NAME}_${_test} ${PROJECT_NAME}_core ${GTEST_MAIN_LIBRARIES})
     target_compile_definitions(${PROJECT_NAME}_${_test} PRIVATE ${ASV_TEST_DEFINITIONS})
   endforeach()
+
+  # A writer SIGKILLed mid-save, orphaned temporaries, every truncation and header bit flip.
+  catkin_add_gtest(${PROJECT_NAME}_test_map_io_kill test/test_map_io_kill.cpp)
+  target_link_libraries(${PROJECT_NAME}_test_map_io_kill ${PROJECT_NAME}_core
+    ${GTEST_MAIN_LIBRARIES})
 
   # Two sessions months apart on the simulator: missions written by asv_simulation's
   # simulate_mission, sweeps assembled by asv_laser_assembler's assemble_bag (test dependencies,

@@ -26,6 +26,7 @@ std::unique_ptr<PointMap> syntheticMap(std::size_t target_points, const MapMaint
   std::vector<Eigen::Vector3f> pts, nrm;
   asv_test::sampleSurfaces(scene, spacing, &pts, &nrm);
   std::unique_ptr<PointMap> map(new PointMap(p.map, p.map_filters));
+  map->reserve(pts.size());  // as loadMap() does: no growth slack in bytes_per_point
   for (std::size_t i = 0; i < pts.size(); ++i) map->appendRaw(pts[i], nrm[i], 0.5f, 1, 0.0, 0.0);
   map->rebuildIndex();
   return map;

@@ -96,6 +96,13 @@ bool chunkMayReach(const Chunk& c, const Eigen::Vector3f& center, float radius_m
   }
   return false;
 }
+// The occlusion test of updatedDynamicProbability(), shared so that the updater can skip the
+// angle (acos) of the many occluded pairs with exactly the same decision.
+inline bool occludedByReading(const DynamicParams& p, float read_range_m, float map_range_m) {
+  const float eps_d = static_cast<float>(p.eps_d);
+  const float d_max = static_cast<float>(p.eps_a) * read_range_m;
+  return read_range_m + eps_d + d_max < map_range_m;
+}
 }  // namespace
 
 float updatedDynamicProbability(const DynamicParams& p, float p_dynamic,
@@ -109,7 +116,7 @@ float updatedDynamicProbability(const DynamicParams& p, float p_dynamic,
   const float d_max = static_cast<float>(p.eps_a) * read_range;
   *confirmed = delta < eps_d;
   // Map points behind the reading were not observed (occluded): no update.
-  if (read_range + eps_d + d_max < map_range) {
+  if (occludedByReading(p, read_range, map_range)) {
     *updated = false;
     return p_dynamic;
   }
@@ -188,12 +195,17 @@ DynamicUpdateStats DynamicProbabilityUpdater::updateImpl(const Sweep& sweep, Poi
   const int n_rows = static_cast<int>(std::ceil(kPi / bin));
   std::vector<int> row_cols(n_rows);
   std::vector<float> row_cos_min(n_rows);
+  std::vector<float> row_bottom_rad(n_rows);  // lower elevation edge of each row
+  std::vector<float> row_col_width_rad(n_rows);
   for (int r = 0; r < n_rows; ++r) {
     const float lo = -kPi / 2 + bin * static_cast<float>(r);
     const float hi = std::min(kPi / 2, lo + bin);
     const float cos_min = std::max(0.f, std::min(std::cos(lo), std::cos(hi)));
     row_cos_min[r] = cos_min;
     row_cols[r] = std::max(1, static_cast<int>(std::floor(2.f * kPi * cos_min / bin)));
+    // The same float expressions the search evaluated per row before, computed once.
+    row_bottom_rad[r] = -kPi / 2 + bin * static_cast<float>(r);
+    row_col_width_rad[r] = 2.f * kPi / static_cast<float>(row_cols[r]);
   }
   const float inv_bin = 1.f / bin;
   const auto rowOf = [&](float elevation) {
@@ -259,8 +271,18 @@ DynamicUpdateStats DynamicProbabilityUpdater::updateImpl(const Sweep& sweep, Poi
   }
   stats.chunks = chunks.size();
 
-  best_cos_.assign(n_map, -2.f);
-  best_reading_.assign(n_map, -1);
+  // The per-point scratch is kept between sweeps with every entry reset ("no ray"): only the
+  // index range a sweep touched is scanned and reset afterwards, so that the far part of a long
+  // shore map costs nothing per sweep. After an interrupted update it is rebuilt whole.
+  if (scratch_clean_) {
+    best_cos_.resize(n_map, -2.f);
+    best_reading_.resize(n_map, -1);
+  } else {
+    best_cos_.assign(n_map, -2.f);
+    best_reading_.assign(n_map, -1);
+  }
+  scratch_clean_ = false;
+  std::int32_t touched_first = static_cast<std::int32_t>(n_map), touched_last = -1;
   const float cos_max_angle = std::cos(bin);
   const float range2 = static_cast<float>(p_.sensor_range_m * p_.sensor_range_m);
   const auto& pos = map->positions();
@@ -293,7 +315,6 @@ DynamicUpdateStats DynamicProbabilityUpdater::updateImpl(const Sweep& sweep, Poi
     if ((pos[m] - centre).squaredNorm() <= reach * reach)
       candidates_.push_back(static_cast<std::int32_t>(m));
   }
-  const float two_pi = 2.f * kPi;
   // The rule for one map point and one chunk: the nearest ray of the chunk within max_angle (plus
   // the origin parallax) replaces the point's best so far when nearer in angle.
   const auto searchChunk = [&](const Chunk& c, float cutoff2, std::int32_t m,
@@ -333,16 +354,17 @@ DynamicUpdateStats DynamicProbabilityUpdater::updateImpl(const Sweep& sweep, Poi
     const bool own_in_chunk = own_row >= c.row_lo && own_row <= c.row_hi;
     const int own_col = own_in_chunk ? colOf(own_row, az) : -1;
     if (own_in_chunk) scanCell(c.row_offset[own_row - c.row_lo] + own_col);
-    for (int row = row_first; row <= row_last; ++row) {
-      const float row_bottom = -kPi / 2 + bin * static_cast<float>(row);
-      const float d_el =
-          row < own_row ? el - (row_bottom + bin) : (row > own_row ? row_bottom - el : 0.f);
+    // One row of cells at elevation gap d_el: skipped whole when that alone reaches the
+    // threshold, else its cells within az_span in ascending column order, each when its bound is
+    // below the (shrinking) threshold.
+    const auto scanRow = [&](int row, float d_el, bool is_own_row) {
       // Every cell of the row has at least this bound: all would be skipped below (best_pre
       // only grows), so the row is skipped at once with the same outcome.
-      if (std::max(0.f, d_el) * std::max(0.f, d_el) >= 2.f * (1.f - best_pre)) continue;
+      const float d_el2 = std::max(0.f, d_el) * std::max(0.f, d_el);
+      if (d_el2 >= 2.f * (1.f - best_pre)) return;
       const int cols = row_cols[row];
       const float az_span = margin / std::max(row_cos_min[row], 1e-3f);
-      const float col_width = two_pi / static_cast<float>(cols);
+      const float col_width = row_col_width_rad[row];
       int col_a = floorToInt((az - az_span + kPi) / col_width);
       int col_b = floorToInt((az + az_span + kPi) / col_width);
       const bool whole_row = col_b - col_a + 1 >= cols;
@@ -355,18 +377,30 @@ DynamicUpdateStats DynamicProbabilityUpdater::updateImpl(const Sweep& sweep, Poi
         const int col = col_unwrapped < 0
                             ? col_unwrapped + cols
                             : (col_unwrapped >= cols ? col_unwrapped - cols : col_unwrapped);
-        if (row == own_row && col == own_col) continue;
+        if (is_own_row && col == own_col) continue;
         // Lower bound of the angle to any ray of this cell; skip when no better than the best.
+        // The azimuth gap as max(0, lo - az, az - hi): the same value as the two-sided
+        // conditional, without its unpredictable branch.
         float d_az = 0.f;
         if (!whole_row) {
           const float lo = static_cast<float>(col_unwrapped) * col_width - kPi;
-          d_az = az < lo ? lo - az : std::max(0.f, az - (lo + col_width));
+          d_az = std::max(0.f, std::max(lo - az, az - (lo + col_width)));
           d_az *= row_cos_min[row];
         }
-        const float bound2 = std::max(0.f, d_el) * std::max(0.f, d_el) + d_az * d_az;
+        const float bound2 = d_el2 + d_az * d_az;
         if (bound2 >= 2.f * (1.f - best_pre)) continue;
         scanCell(row_base + col);
       }
+    };
+    // Rows in ascending order: below the point's own row (gap to their top edge), the own row
+    // (no gap), above it (gap to their bottom edge).
+    const int last_below = std::min(row_last, own_row - 1);
+    for (int row = row_first; row <= last_below; ++row) {
+      scanRow(row, el - (row_bottom_rad[row] + bin), false);
+    }
+    if (own_row >= row_first && own_row <= row_last) scanRow(own_row, 0.f, true);
+    for (int row = std::max(row_first, own_row + 1); row <= row_last; ++row) {
+      scanRow(row, row_bottom_rad[row] - el, false);
     }
     if (best_k < 0) return;
     const std::int32_t j = c.items[best_k];
@@ -375,6 +409,8 @@ DynamicUpdateStats DynamicProbabilityUpdater::updateImpl(const Sweep& sweep, Poi
     if (cos_angle > best_cos_[m]) {
       best_cos_[m] = cos_angle;
       best_reading_[m] = j;
+      touched_first = std::min(touched_first, m);
+      touched_last = std::max(touched_last, m);
     }
   };
   for (const Chunk& c : chunks) {
@@ -407,17 +443,24 @@ DynamicUpdateStats DynamicProbabilityUpdater::updateImpl(const Sweep& sweep, Poi
   auto& last_seen = map->lastSeenMutable();
   const auto& normals = map->normals();
   const bool has_times = !sweep.time_offsets_s.empty();
-  for (std::size_t m = 0; m < n_map; ++m) {
+  for (std::int32_t m = touched_first; m <= touched_last; ++m) {
     const std::int32_t j = best_reading_[m];
     if (j < 0 || best_cos_[m] < cos_max_angle) continue;
     ++stats.matched;
     const Eigen::Vector3f& o = sweep.origins[j];
+    const Eigen::Vector3f read_rel = sweep.points[j] - o;
+    const Eigen::Vector3f map_rel = pos[m] - o;
+    // Most matched points of a sweep lie behind its readings: decided before the angle is needed.
+    if (occludedByReading(p_, read_rel.norm(), map_rel.norm())) {
+      ++stats.occluded;
+      continue;
+    }
     const float angle = std::acos(std::min(1.f, best_cos_[m]));
     bool updated = false;
     bool confirmed = false;
     const float before = p_dyn[m];
-    p_dyn[m] = updatedDynamicProbability(p_, before, sweep.points[j] - o, pos[m] - o, angle,
-                                         normals[m], &updated, &confirmed);
+    p_dyn[m] = updatedDynamicProbability(p_, before, read_rel, map_rel, angle, normals[m], &updated,
+                                         &confirmed);
     if (!updated) {
       ++stats.occluded;
       continue;
@@ -430,6 +473,11 @@ DynamicUpdateStats DynamicProbabilityUpdater::updateImpl(const Sweep& sweep, Poi
       last_seen[m] = sweep.stamp_s + (has_times ? sweep.time_offsets_s[j] : 0.f);
     }
   }
+  if (touched_first <= touched_last) {
+    std::fill(best_cos_.begin() + touched_first, best_cos_.begin() + touched_last + 1, -2.f);
+    std::fill(best_reading_.begin() + touched_first, best_reading_.begin() + touched_last + 1, -1);
+  }
+  scratch_clean_ = true;
   return stats;
 }
 

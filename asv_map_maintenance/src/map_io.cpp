@@ -1,6 +1,8 @@
 #include "asv_map_maintenance/map_io.h"
 
+#include <dirent.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -35,6 +37,38 @@ std::string hex64(std::uint64_t v) {
   return buf;
 }
 
+std::string baseNameOf(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+// Temporary files are named "<name>.tmp.<pid>.<random>". A writer killed mid-save (power cut,
+// SIGKILL) leaves its temporary behind; it never affects a later save (mkstemp picks a fresh
+// name) but would pile up, so each save removes those of <name> whose writer no longer exists.
+// A live writer's file (another process saving the same path right now) is never touched.
+void removeTemporariesOfDeadWriters(const std::string& path) {
+  const std::string prefix = baseNameOf(path) + ".tmp.";
+  const std::string dir = directoryOf(path);
+  DIR* d = ::opendir(dir.c_str());
+  if (!d) return;  // the save itself reports an unusable folder
+  std::vector<std::string> stale;
+  while (const dirent* e = ::readdir(d)) {
+    const std::string name = e->d_name;
+    if (name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string rest = name.substr(prefix.size());
+    const auto dot = rest.find('.');
+    if (dot == 0 || dot == std::string::npos) continue;
+    if (rest.find_first_not_of("0123456789") != dot || dot > 9) continue;
+    const long pid = std::stol(rest.substr(0, dot));
+    if (pid > 0 && pid != static_cast<long>(::getpid()) &&
+        ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
+      stale.push_back(dir + "/" + name);
+    }
+  }
+  ::closedir(d);
+  for (const std::string& f : stale) ::unlink(f.c_str());
+}
+
 template <typename T>
 void put(std::string* out, const T& v) {
   out->append(reinterpret_cast<const char*>(&v), sizeof(T));
@@ -59,7 +93,8 @@ std::uint64_t fnv1a64(const char* data, std::size_t size, std::uint64_t seed) {
 }
 
 void writeFileAtomically(const std::string& path, const std::string& text) {
-  std::string tmpl = path + ".tmp.XXXXXX";
+  removeTemporariesOfDeadWriters(path);
+  std::string tmpl = path + ".tmp." + std::to_string(::getpid()) + ".XXXXXX";
   std::vector<char> name(tmpl.begin(), tmpl.end());
   name.push_back('\0');
   const int fd = mkstemp(name.data());
@@ -194,12 +229,19 @@ std::unique_ptr<PointMap> loadMap(const std::string& path, const MapParams& map_
       break;
     }
   }
+  if (!have_data) {
+    throw MapIoError(where + "truncated header: " + std::to_string(data.size()) +
+                     " bytes without a 'DATA binary' line (cut short, or not a map file)");
+  }
   if (format != kFormatVersion) {
     throw MapIoError(where + "not an asv_map_maintenance map of format " +
                      std::to_string(kFormatVersion) + " (found " + std::to_string(format) + ")");
   }
   if (checksum_begin == std::string::npos) throw MapIoError(where + "no checksum line");
-  if (!have_fields || !have_points || !have_data) throw MapIoError(where + "incomplete PCD header");
+  if (!have_fields || !have_points) {
+    throw MapIoError(where + "incomplete PCD header (no " + (have_fields ? "POINTS" : "FIELDS") +
+                     " line)");
+  }
   const std::size_t found_bytes = data.size() - pos;
   // Compare before multiplying: a POINTS count near 2^64 / 48 would wrap the product (found by
   // fuzz/fuzz_map_io) and let the rows be read past the end of the data.
@@ -243,6 +285,7 @@ std::unique_ptr<PointMap> loadMap(const std::string& path, const MapParams& map_
   }
   auto map = std::unique_ptr<PointMap>(new PointMap(map_params, filter_params));
   map->metadata() = md;
+  map->reserve(points);
   const char* row = data.data() + pos;
   for (std::size_t k = 0; k < points; ++k, row += kRowBytes) {
     const Eigen::Vector3f p(get<float>(row), get<float>(row + 4), get<float>(row + 8));

@@ -31,6 +31,15 @@ void PointMap::clear() {
   metadata_.sessions_seen = 0;
 }
 
+void PointMap::reserve(std::size_t points) {
+  positions_.reserve(points);
+  normals_.reserve(points);
+  p_dynamic_.reserve(points);
+  observations_.reserve(points);
+  first_seen_s_.reserve(points);
+  last_seen_s_.reserve(points);
+}
+
 void PointMap::appendRaw(const Eigen::Vector3f& position, const Eigen::Vector3f& normal,
                          float p_dynamic, std::uint32_t observations, double first_seen_s,
                          double last_seen_s) {

@@ -60,6 +60,7 @@ class DynamicProbabilityUpdater {
   DynamicParams p_;
   std::vector<float> best_cos_;             // per map point: cos of the best angle so far
   std::vector<std::int32_t> best_reading_;  // per map point: reading index of it
+  bool scratch_clean_ = false;              // best_* hold no ray anywhere (reset after each use)
   std::vector<std::int32_t> candidates_;    // map points within reach of the sweep
   std::vector<Eigen::Vector3f> ray_dirs_;   // per reading point: unit ray from its own origin
 };

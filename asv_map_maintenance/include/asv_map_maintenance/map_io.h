@@ -3,8 +3,10 @@
 // Fields: x y z normal_x normal_y normal_z p_dynamic observations first_seen last_seen. The
 // comment lines carry the format version, frame, datum and sessions seen, and an FNV-1a 64-bit
 // checksum over every other byte of the file. Writes are atomic (temp file in the same folder,
-// fsync, rename, fsync of the folder). A truncated, bit-flipped or mismatched file (other frame
-// or datum) is refused with a MapIoError naming the problem; the caller's map is never touched.
+// fsync, rename, fsync of the folder): a writer killed at any moment leaves the previous file
+// intact, and its orphaned "<name>.tmp.<pid>.*" file is removed by the next save of that name. A
+// truncated, bit-flipped or mismatched file (other frame or datum) is refused with a MapIoError
+// naming the problem; the caller's map is never touched.
 #pragma once
 
 #include "asv_map_maintenance/point_map.h"

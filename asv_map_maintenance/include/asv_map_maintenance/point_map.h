@@ -47,6 +47,10 @@ class PointMap {
   AddPointsResult addPoints(const std::vector<Eigen::Vector3f>& points, double stamp_s,
                             double prior_dynamic);
 
+  /// Reserves storage for `points` points in every field: a map of known size (loading) then
+  /// holds no growth slack (up to 2x per field otherwise).
+  void reserve(std::size_t points);
+
   /// Appends one fully described point (loading, tests). Does not touch the search structure.
   void appendRaw(const Eigen::Vector3f& position, const Eigen::Vector3f& normal, float p_dynamic,
                  std::uint32_t observations, double first_seen_s, double last_seen_s);
