@@ -18,6 +18,8 @@ MbcfFilter::MbcfFilter(const MbcfParams& params)
 void MbcfFilter::reset() {
   initialized_ = false;
   have_gps_ = have_compass_ = have_imu_ = have_compass_stamp_ = false;
+  compass_correction_.setZero();
+  compass_correction_from_ = compass_correction_until_ = 0.0;
   thrust_.clear();
 }
 
@@ -138,6 +140,7 @@ void MbcfFilter::processImu(const ImuSample& imu) {
   // The EKF moves with the attitude and rate that held over the interval, then the CF integrates.
   predictTo(imu.stamp);
   const double dt = imu.stamp - last_imu_stamp_;
+  const double previous_imu_stamp = last_imu_stamp_;
   last_imu_stamp_ = imu.stamp;
   const Vector3d previous_omega = omega_;
   omega_ = imu.angular_velocity_frd - gyro_bias_;
@@ -161,6 +164,11 @@ void MbcfFilter::processImu(const ImuSample& imu) {
     attitude_ = (attitude_ * quatExp(omega_ * hold)).normalized();
   }
   applyCorrection(omega_c, hold);
+  // The compass term of omega_c, held from its sample until the next one is due, enters the
+  // attitude ODE with the gyro over the part of this IMU interval that it covers.
+  const double covered = std::min(imu.stamp, compass_correction_until_) -
+                         std::max(previous_imu_stamp, compass_correction_from_);
+  if (covered > 0.0) applyCorrection(compass_correction_, covered);
 }
 
 void MbcfFilter::processCompass(const CompassSample& compass) {
@@ -210,7 +218,11 @@ void MbcfFilter::processCompass(const CompassSample& compass) {
                                           : params_.max_correction_interval_s;
   last_compass_stamp_ = compass.stamp;
   have_compass_stamp_ = true;
-  applyCorrection(correction(v, v_hat, params_.k_compass), std::max(hold, 0.0));
+  // Applied by the IMU steps up to the next compass sample (see processImu): at 10 Hz a single
+  // step of a whole interval's correction would be a jump in the attitude (Eq. 9) every 0.1 s.
+  compass_correction_ = correction(v, v_hat, params_.k_compass);
+  compass_correction_from_ = compass.stamp;
+  compass_correction_until_ = compass.stamp + std::max(hold, 0.0);
 }
 
 void MbcfFilter::processGps(const GpsSample& gps) {

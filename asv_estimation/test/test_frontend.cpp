@@ -136,6 +136,15 @@ TEST(Frontend, MbcfCompassOutlierIsGatedButAPersistentOffsetIsReacquired) {
   const double true_heading = sc.truth(5.0).euler.z();
   // One wild heading (1 rad off): gated. Then the compass keeps saying 1 rad off (the CF is
   // wrong, e.g. it drifted during an outage): after 10 rejections it is followed again.
+  // The compass correction enters the attitude with the IMU steps up to the next compass sample:
+  // the IMU keeps coming, reading no rotation (the estimated bias) and the estimated gravity.
+  auto stillImu = [&](double stamp) {
+    ImuSample imu;
+    imu.stamp = stamp;
+    imu.angular_velocity_frd = filter.gyroBias();
+    imu.specific_force_frd = filter.attitude().conjugate() * Eigen::Vector3d(0.0, 0.0, -9.81);
+    filter.addImu(imu);
+  };
   double t = 5.0;
   for (int k = 0; k < 12; ++k) {
     t += 0.1;
@@ -144,6 +153,7 @@ TEST(Frontend, MbcfCompassOutlierIsGatedButAPersistentOffsetIsReacquired) {
     c.heading = wrapAngle(true_heading + 1.0 + 1e-3 * (k % 2));  // alive: readings differ
     c.variance = 4e-4;
     filter.addCompass(c);
+    for (int i = 1; i <= 10; ++i) stillImu(t + 0.01 * i);
   }
   EXPECT_EQ(filter.counters(Sensor::kCompass).rejected_gate, gated + 10);
   // The two accepted ones turned the CF towards the compass (k_P k_c / 2 sin(1) 0.1 s each).

@@ -5,8 +5,10 @@
 //   q_hat_dot = 1/2 q_hat (x) (omega - b_hat + k_P omega_c),   b_hat_dot = -k_I omega_c
 // with two directions: gravity (v0 = down) from the accelerometer after removing the
 // acceleration the model predicts from the thrust and its velocity state, and north (v0 = (1,0,0))
-// from the 1-D compass (the measured heading combined with the current roll and pitch). Each
-// correction is applied when its sensor sample arrives, held over its own sample interval.
+// from the 1-D compass (the measured heading combined with the current roll and pitch). The
+// gravity correction is applied with each IMU sample over its interval; the compass correction is
+// held from its sample over the compass interval and integrated by the IMU steps it covers, as
+// omega_c enters the attitude ODE above (not as one jump per compass sample).
 //
 // Translation: EKF on y (8) = [p (NED) [m], nu_1 = (u, v, w) (FRD) [m/s], b_e (north, east) [N]]
 // with the translational part of Fossen's model (Eq. 2) driven by the CF attitude and rate:
@@ -95,6 +97,9 @@ class MbcfFilter : public Estimator {
   Covariance covariance_ = Covariance::Identity();
   double last_imu_stamp_ = 0.0;
   double last_compass_stamp_ = 0.0;
+  // Compass part of omega_c and the interval [from, until] [s] over which it is applied.
+  Eigen::Vector3d compass_correction_ = Eigen::Vector3d::Zero();
+  double compass_correction_from_ = 0.0, compass_correction_until_ = 0.0;
   double last_compass_heading_ = 0.0;  // [rad] last reading, to tell a stuck compass
   bool have_compass_stamp_ = false;
   bool have_gps_ = false, have_compass_ = false, have_imu_ = false;
