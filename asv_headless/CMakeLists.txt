@@ -23,4 +23,18 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_process_bag PRIVATE
     PROCESS_BAG_EXECUTABLE="$<TARGET_FILE:process_bag>")
   add_dependencies(test_process_bag process_bag)
+
+  # Issue 6: the map built with registration against the one from the estimator's poses alone, on
+  # a short simulated windy pass along the boathouse (truth: asv_simulation's ShoreScene, linked in
+  # this test only).
+  find_package(asv_simulation REQUIRED)
+  find_package(yaml-cpp REQUIRED)
+  catkin_add_gtest(test_registration_consistency test/test_registration_consistency.cpp)
+  target_include_directories(test_registration_consistency SYSTEM PRIVATE
+    ${asv_simulation_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR})
+  target_link_libraries(test_registration_consistency ${catkin_LIBRARIES}
+    ${asv_simulation_LIBRARIES} ${YAML_CPP_LIBRARIES} ${GTEST_MAIN_LIBRARIES})
+  target_compile_definitions(test_registration_consistency PRIVATE
+    PROCESS_BAG_EXECUTABLE="$<TARGET_FILE:process_bag>")
+  add_dependencies(test_registration_consistency process_bag)
 endif()

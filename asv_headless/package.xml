@@ -29,4 +29,5 @@
   <exec_depend>launch_files</exec_depend>
   <test_depend>asv_simulation</test_depend>
   <test_depend>rosunit</test_depend>
+  <test_depend>yaml-cpp</test_depend>
 </package>

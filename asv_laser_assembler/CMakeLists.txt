@@ -125,19 +125,13 @@ if(CATKIN_ENABLE_TESTING)
     message(WARNING "${PROJECT_NAME}: asv_simulation not found: the system checks against the "
       "simulator (test_${PROJECT_NAME}_simulated) are not built")
   else()
-    if(TARGET simulate_mission)
-      set(ASV_SIMULATE_MISSION_EXE $<TARGET_FILE:simulate_mission>)
-    else()
-      find_program(ASV_SIMULATE_MISSION_EXE simulate_mission
-        PATHS ${asv_simulation_PREFIX}/lib/asv_simulation NO_DEFAULT_PATH)
-    endif()
+    asv_workspace_program(ASV_SIMULATE_MISSION_EXE simulate_mission asv_simulation)
     if(asv_simulation_SOURCE_PREFIX)
       set(ASV_SIM_SCENARIO_DIR ${asv_simulation_SOURCE_PREFIX}/config/scenarios)
     else()
       set(ASV_SIM_SCENARIO_DIR ${asv_simulation_PREFIX}/share/asv_simulation/config/scenarios)
     endif()
-    catkin_add_gtest(test_${PROJECT_NAME}_simulated test/test_simulated_nodding_laser.cpp
-      TIMEOUT 240)
+    catkin_add_gtest(test_${PROJECT_NAME}_simulated test/test_simulated_nodding_laser.cpp)
     target_include_directories(test_${PROJECT_NAME}_simulated SYSTEM PRIVATE
       ${asv_simulation_INCLUDE_DIRS})
     target_link_libraries(test_${PROJECT_NAME}_simulated ${PROJECT_NAME}_ros

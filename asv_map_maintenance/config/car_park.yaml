@@ -18,6 +18,7 @@ map_filters:                    # libpointmatcher referenceDataPointsFilters (su
 icp:
   matcher:                      # KDTreeMatcher, knn 1
     max_correspondence_distance_m: 5.0   # [m] from identity, 14.5 deg apart
+    fine_correspondence_distance_m: 5.0  # [m] the single distance that recovers 14.5 deg (no fine stage)
     coarse_sampling_ratio: 0.25   # [-] coarse stage on every 4th point until the steps are 10x the
                                 #     convergence thresholds, then all points (1 = off); default 0.25
   outlier_filter:               # TrimmedDistOutlierFilter
@@ -29,11 +30,21 @@ icp:
     min_rotation_increment_rad: 0.00001  # [rad]
     max_translation_correction_m: 2.0    # [m]
     max_rotation_correction_rad: 0.5     # [rad]
+    prior_rotation_sigma_rad: 0.5        # [rad] from the identity, 14.5 deg apart: no attitude prior
   acceptance:                   # this package's rejection of bad registrations
     overlap_distance_m: 0.3     # [m] a reading point overlaps the map within this; default 0.3
     min_overlap_ratio: 0.3      # [-] minimum overlapping fraction of the reading; default 0.3
-    min_hessian_eigenvalue: 0.002  # [-] min eigenvalue of the normalised point-to-plane Hessian
-                                   #     (rotations scaled by the RMS lever arm); default 0.002
+    min_hessian_eigenvalue: 0.002  # [-] a direction of the normalised point-to-plane Hessian (mean
+                                   #     squared normal component of a unit displacement; rotations
+                                   #     scaled by the RMS lever arm) below this is unconstrained: the
+                                   #     prior is kept along it (0.2 % of the pairs facing it); default 0.002
+    normal_support_m: 0.35         # [m] the floor rises with the noise: surface noise sigma (the residual
+                                   #     RMS) tilts a PCA normal fitted over neighbours spread over this
+                                   #     (20 neighbours at the map's 0.1 m spacing: ~0.35 m) by sigma/this,
+                                   #     giving in-plane eigenvalues of (sigma/this)^2 with no geometry
+                                   #     behind them (0.05 m of sweep distortion: 0.02); default 0.35
+    max_unconstrained_directions: 1  # [-] directions below min_hessian_eigenvalue get no update
+                                     #     (prior kept); more of them is a rejection; default 1
     min_correspondences: 50     # [-] fewer kept pairs is a rejection; default 50
 
 dynamic:                        # Pomerleau et al. ICRA 2014 (ethzasl DynamicMapper)

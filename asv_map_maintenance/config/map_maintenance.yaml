@@ -17,23 +17,49 @@ map_filters:                    # libpointmatcher referenceDataPointsFilters (su
 
 icp:
   matcher:                      # KDTreeMatcher, knn 1
-    max_correspondence_distance_m: 1.0   # [m] pairs farther apart are ignored; default 1.0
+    max_correspondence_distance_m: 2.0   # [m] pairs farther apart are ignored; covers the metre-level
+                                #     change of the GPS-driven prior between registrations (GPS white
+                                #     noise 0.5 m per axis plus offset changes); default 2.0
+    fine_correspondence_distance_m: 1.0  # [m] once converged at the distance above, ICP goes on with
+                                #     pairs closer than this (and the noise floor of the degeneracy
+                                #     test applies): a few times the sweep's own distortion
+                                #     (0.1-0.2 m), short of the next surface (a moved boat); default 1.0
     coarse_sampling_ratio: 0.25   # [-] coarse stage on every 4th point until the steps are 10x the
                                 #     convergence thresholds, then all points (1 = off); default 0.25
   outlier_filter:               # TrimmedDistOutlierFilter
     trim_keep_ratio: 0.85       # [-] fraction of the nearest pairs kept; default 0.85
-  error_minimizer: point_to_plane  # PointToPlaneErrorMinimizer (the only one implemented)
+  error_minimizer: point_to_plane  # point_to_plane (6 DOF) | point_to_plane_translation (3 DOF,
+                                #     attitude always from the prior); default point_to_plane
   checkers:                     # Counter, Differential and Bound transformation checkers
     max_iterations: 40          # [-] default 40
     min_translation_increment_m: 0.001   # [m] converged when the step is below; default 0.001
     min_rotation_increment_rad: 0.0001   # [rad] and the rotation step below; default 0.0001
-    max_translation_correction_m: 1.0    # [m] max correction w.r.t. the prior (at the sweep centroid); default 1.0
+    max_translation_correction_m: 2.0    # [m] max correction w.r.t. the prior (last correction applied to
+                                         #     the estimator's pose, at the sweep centroid): the change
+                                         #     of the GPS error between registrations; default 2.0
     max_rotation_correction_rad: 0.35    # [rad] max rotation w.r.t. the prior; default 0.35
+    prior_rotation_sigma_rad: 0.005      # [rad] how well the prior knows its attitude between
+                                         #     registrations (IMU + compass: ~4 mrad yaw drift over
+                                         #     10 s). A sweep assembled with the estimator's poses
+                                         #     is distorted by their 0.1-0.2 m error change within
+                                         #     its 2 s; the residual RMS left after the full step
+                                         #     measures that, and a rotation direction it moves by
+                                         #     more than this x lever arm keeps the prior; default 0.005
   acceptance:                   # this package's rejection of bad registrations
     overlap_distance_m: 0.3     # [m] a reading point overlaps the map within this; default 0.3
     min_overlap_ratio: 0.3      # [-] minimum overlapping fraction of the reading; default 0.3
-    min_hessian_eigenvalue: 0.002  # [-] min eigenvalue of the normalised point-to-plane Hessian
-                                   #     (rotations scaled by the RMS lever arm); default 0.002
+    min_hessian_eigenvalue: 0.002  # [-] a direction of the normalised point-to-plane Hessian (mean
+                                   #     squared normal component of a unit displacement; rotations
+                                   #     scaled by the RMS lever arm) below this is unconstrained: the
+                                   #     prior is kept along it (0.2 % of the pairs facing it); default 0.002
+    normal_support_m: 0.35         # [m] the floor rises with the noise: surface noise sigma (the residual
+                                   #     RMS) tilts a PCA normal fitted over neighbours spread over this
+                                   #     (20 neighbours at the map's 0.1 m spacing: ~0.35 m) by sigma/this,
+                                   #     giving in-plane eigenvalues of (sigma/this)^2 with no geometry
+                                   #     behind them (0.05 m of sweep distortion: 0.02); default 0.35
+    max_unconstrained_directions: 1  # [-] directions below the floor get no update (prior kept);
+                                     #     more of them is a rejection: the bank and one wall leave
+                                     #     only the along-shore translation, one plane leaves 3; default 1
     min_correspondences: 50     # [-] fewer kept pairs is a rejection; default 50
 
 dynamic:                        # Pomerleau et al. ICRA 2014 (ethzasl DynamicMapper)

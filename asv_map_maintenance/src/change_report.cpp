@@ -42,11 +42,22 @@ bool hasNeighbourIn(const VoxelIndex& v, const VoxelPoints& other) {
   return false;
 }
 
+std::size_t pointsIn(const VoxelIndex& v, const VoxelPoints& voxels) {
+  const auto it = voxels.find(v);
+  return it == voxels.end() ? 0 : it->second.size();
+}
+
 std::vector<ChangeCluster> clustersOnlyIn(const VoxelPoints& mine, const VoxelPoints& other,
-                                          const PointMap& map, std::size_t min_points) {
+                                          const PointMap& map, std::size_t min_points,
+                                          const DensityChange& density) {
   std::unordered_set<VoxelIndex, VoxelHash> changed;
   for (const auto& kv : mine) {
-    if (!hasNeighbourIn(kv.first, other)) changed.insert(kv.first);
+    const std::size_t n_mine = kv.second.size(), n_other = pointsIn(kv.first, other);
+    const bool denser =
+        density.enabled &&
+        static_cast<double>(n_mine) >= density.ratio * static_cast<double>(n_other) &&
+        n_mine >= n_other + density.min_gain_points;
+    if (denser || !hasNeighbourIn(kv.first, other)) changed.insert(kv.first);
   }
   std::vector<ChangeCluster> clusters;
   std::unordered_set<VoxelIndex, VoxelHash> visited;
@@ -86,13 +97,13 @@ std::vector<ChangeCluster> clustersOnlyIn(const VoxelPoints& mine, const VoxelPo
 }  // namespace
 
 ChangeReport compareSessions(const PointMap& before, const PointMap& after, double voxel_m,
-                             std::size_t min_points) {
+                             std::size_t min_points, const DensityChange& density) {
   ChangeReport report;
   report.voxel_m = voxel_m;
   const VoxelPoints vb = staticVoxels(before, voxel_m);
   const VoxelPoints va = staticVoxels(after, voxel_m);
-  report.appeared = clustersOnlyIn(va, vb, after, min_points);
-  report.vanished = clustersOnlyIn(vb, va, before, min_points);
+  report.appeared = clustersOnlyIn(va, vb, after, min_points, density);
+  report.vanished = clustersOnlyIn(vb, va, before, min_points, density);
   return report;
 }
 

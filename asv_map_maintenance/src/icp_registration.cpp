@@ -110,8 +110,13 @@ RegistrationResult IcpRegistration::registerPoints(const std::vector<Eigen::Vect
 
   const KdTree& tree = map.index();
   const auto& normals = map.normals();
-  const float max_d2 =
+  // Coarse-to-fine matching: the full distance takes out the metre-level prior error, then the
+  // fine one keeps pairs that cannot belong to another surface (a moved boat, foliage).
+  float max_d2 =
       static_cast<float>(icp_.max_correspondence_distance_m * icp_.max_correspondence_distance_m);
+  const float coarse_d2 = max_d2;
+  const float fine_d2 =
+      static_cast<float>(icp_.fine_correspondence_distance_m * icp_.fine_correspondence_distance_m);
   std::vector<Eigen::Vector3f> moved(reading.size());
   std::vector<Pair> pairs;
   pairs.reserve(reading.size());
@@ -160,6 +165,36 @@ RegistrationResult IcpRegistration::registerPoints(const std::vector<Eigen::Vect
     return Eigen::Vector3d(c / std::max<std::size_t>(1, kept));
   };
 
+  // Normalised system and its eigen-decomposition (rotations scaled by the RMS lever arm about
+  // `center`, so that all six variables are displacements [m] and the Hessian is per pair). With
+  // estimate_rotation false only the translation block is kept: the rotation directions then have
+  // eigenvalue 0, get no step and are not counted as unconstrained geometry.
+  const bool rotate = icp_.estimate_rotation;
+  const int fixed_directions = rotate ? 0 : 3;
+  Eigen::Matrix<double, 6, 1> scale;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig;
+  const double min_eig = icp_.min_hessian_eigenvalue;
+  // Surface noise sigma (the residual RMS) tilts a PCA normal fitted over neighbours spread over
+  // normal_support_m by ~sigma / support, which alone gives in-plane eigenvalues of about its
+  // square: a direction below that floor is not constrained by geometry, only by noise.
+  const auto noiseFloor = [&](double residual_rms_m) {
+    const double tilt = residual_rms_m / icp_.normal_support_m;
+    return std::max(min_eig, tilt * tilt);
+  };
+  const auto normalise = [&](std::size_t kept, double spread_sq) {
+    const double lever = std::sqrt(std::max(spread_sq, 1e-12));
+    scale << lever, lever, lever, 1, 1, 1;
+    Eigen::Matrix<double, 6, 6> H_norm =
+        (scale.asDiagonal().inverse() * H * scale.asDiagonal().inverse()) /
+        static_cast<double>(std::max<std::size_t>(1, kept));
+    if (!rotate) {
+      const Eigen::Matrix3d H_tt = H_norm.bottomRightCorner<3, 3>();
+      H_norm.setZero();
+      H_norm.bottomRightCorner<3, 3>() = H_tt;
+    }
+    eig.compute(H_norm);
+  };
+
   for (int it = 0; it < icp_.max_iterations; ++it) {
     const std::size_t kept = match(nullptr);
     result.iterations = it + 1;
@@ -171,8 +206,47 @@ RegistrationResult IcpRegistration::registerPoints(const std::vector<Eigen::Vect
       return result;
     }
     const Eigen::Vector3d center = keptCentroid(kept);
-    accumulate(moved, map, pairs, kept, center, &H, &g, nullptr);
-    const Eigen::Matrix<double, 6, 1> x = H.ldlt().solve(-g);
+    double spread_sq = 0.0;
+    const double sse = accumulate(moved, map, pairs, kept, center, &H, &g, &spread_sq);
+    normalise(kept, spread_sq);
+    // Gauss-Newton step restricted to the eigenvectors the sweep knows better than the prior:
+    // y = D x, H_n y = -D^-1 g / N. The residual RMS left after the full step is the sweep's
+    // systematic error (its distortion is correlated over the whole sweep, so it does not average
+    // down with N); along v_i it moves the solution by about rms / sqrt(lambda_i) [m], which must
+    // stay below what the prior knows there: the translation bound for translations,
+    // prior_rotation_sigma * lever for rotations.
+    const Eigen::Matrix<double, 6, 1> g_norm =
+        scale.asDiagonal().inverse() * g / static_cast<double>(kept);
+    double explained = 0.0;  // [m^2] per pair, predicted decrease of the mean squared residual
+    for (int i = 0; i < 6; ++i) {
+      const double lambda = eig.eigenvalues()(i);
+      if (lambda >= min_eig && lambda > 0.0) {
+        explained += std::pow(eig.eigenvectors().col(i).dot(g_norm), 2) / lambda;
+      }
+    }
+    const double residual_rms =
+        std::sqrt(std::max(0.0, sse / static_cast<double>(kept) - explained));
+    // While the prior error is being taken out the residual measures it, not the noise: the
+    // floor applies from the fine stage on.
+    const bool fine_stage = fine_d2 < coarse_d2 && max_d2 <= fine_d2;
+    const double step_min_eig = fine_stage ? noiseFloor(residual_rms) : min_eig;
+    Eigen::Matrix<double, 6, 1> prior_var;
+    const double rot_sigma_m = icp_.prior_rotation_sigma_rad * scale(0);
+    prior_var << rot_sigma_m * rot_sigma_m, rot_sigma_m * rot_sigma_m, rot_sigma_m * rot_sigma_m,
+        Eigen::Vector3d::Constant(icp_.max_translation_correction_m *
+                                  icp_.max_translation_correction_m);
+    Eigen::Matrix<double, 6, 1> y = Eigen::Matrix<double, 6, 1>::Zero();
+    for (int i = 0; i < 6; ++i) {
+      const double lambda = eig.eigenvalues()(i);
+      if (!(lambda >= step_min_eig) || lambda <= 0.0) continue;
+      const Eigen::Matrix<double, 6, 1> v = eig.eigenvectors().col(i);
+      // Only rotations: the prior's metre-level translation error is what ICP is there for.
+      const bool rotation_like = v.head<3>().squaredNorm() > 0.5;
+      const double prior_sigma_m = std::sqrt(v.cwiseAbs2().dot(prior_var));
+      if (rotation_like && residual_rms > prior_sigma_m * std::sqrt(lambda)) continue;
+      y -= v * (v.dot(g_norm) / lambda);
+    }
+    const Eigen::Matrix<double, 6, 1> x = scale.asDiagonal().inverse() * y;
     if (!x.allFinite()) {
       result.reason = "point-to-plane system is singular (degenerate geometry)";
       return result;
@@ -186,11 +260,15 @@ RegistrationResult IcpRegistration::registerPoints(const std::vector<Eigen::Vect
     delta.linear() = dR;
     delta.translation() = center + dt - dR * center;
     T = delta * T;
-    const double scale = stride > 1 ? 10.0 : 1.0;
-    if (dt.norm() < scale * icp_.min_translation_increment_m &&
-        angle < scale * icp_.min_rotation_increment_rad) {
+    const double coarse = stride > 1 ? 10.0 : 1.0;
+    if (dt.norm() < coarse * icp_.min_translation_increment_m &&
+        angle < coarse * icp_.min_rotation_increment_rad) {
       if (stride > 1) {
         stride = 1;
+        continue;
+      }
+      if (max_d2 > fine_d2) {
+        max_d2 = fine_d2;
         continue;
       }
       result.converged = true;
@@ -210,16 +288,19 @@ RegistrationResult IcpRegistration::registerPoints(const std::vector<Eigen::Vect
   double spread_sq = 0.0;
   const double sse = kept > 0 ? accumulate(moved, map, pairs, kept, center, &H, &g, &spread_sq) : 0;
   result.residual_rms_m = kept > 0 ? std::sqrt(sse / static_cast<double>(kept)) : 0.0;
-
-  // Degeneracy: rotations scaled by the RMS lever arm so that both blocks are dimensionless.
-  const double lever = std::sqrt(std::max(spread_sq, 1e-12));
-  Eigen::Matrix<double, 6, 1> scale;
-  scale << lever, lever, lever, 1, 1, 1;
-  const Eigen::Matrix<double, 6, 6> H_norm =
-      (scale.asDiagonal().inverse() * H * scale.asDiagonal().inverse()) /
-      static_cast<double>(std::max<std::size_t>(1, kept));
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(H_norm);
-  result.min_eigenvalue = eig.eigenvalues()(0);
+  normalise(kept, spread_sq);
+  // Ascending over the estimated directions (translation-only: the three translation ones first).
+  result.eigenvalues.setZero();
+  result.eigenvalues.head(6 - fixed_directions) = eig.eigenvalues().tail(6 - fixed_directions);
+  result.min_eigenvalue = result.eigenvalues(0);
+  result.eigenvalue_floor = noiseFloor(result.residual_rms_m);
+  std::ostringstream weak;  // the unconstrained directions, for the log
+  for (int i = fixed_directions; i < 6; ++i) {
+    if (eig.eigenvalues()(i) >= result.eigenvalue_floor) continue;
+    ++result.unconstrained_directions;
+    weak << (result.unconstrained_directions > 1 ? ", " : "") << "("
+         << eig.eigenvectors().col(i).transpose() << ") eigenvalue " << eig.eigenvalues()(i);
+  }
 
   // Correction relative to the prior, measured at the reading centroid.
   Eigen::Vector3d reading_centroid = Eigen::Vector3d::Zero();
@@ -230,17 +311,28 @@ RegistrationResult IcpRegistration::registerPoints(const std::vector<Eigen::Vect
   result.correction_rotation_rad =
       Eigen::AngleAxisd(T.linear() * initial_guess.linear().transpose()).angle();
 
-  // Covariance: [omega, t] about `center` -> [t, omega] about the reference point.
+  // Covariance: sigma^2 H^-1 on the constrained eigenvectors, no information on the others;
+  // then [omega, t] about `center` -> [t, omega] about the reference point.
   if (kept > 6) {
     const double sigma2 = sse / static_cast<double>(kept - 6);
+    Eigen::Matrix<double, 6, 6> cov_scaled = Eigen::Matrix<double, 6, 6>::Zero();
+    for (int i = 0; i < 6; ++i) {
+      const double lambda = eig.eigenvalues()(i);
+      const double variance = lambda >= result.eigenvalue_floor && lambda > 0.0
+                                  ? sigma2 / (lambda * static_cast<double>(kept))
+                                  : kUnconstrainedVariance;
+      cov_scaled += variance * eig.eigenvectors().col(i) * eig.eigenvectors().col(i).transpose();
+    }
     const Eigen::Matrix<double, 6, 6> cov_center =
-        sigma2 * H.ldlt().solve(Eigen::Matrix<double, 6, 6>::Identity());
+        scale.asDiagonal().inverse() * cov_scaled * scale.asDiagonal().inverse();
     Eigen::Matrix<double, 6, 6> reorder = Eigen::Matrix<double, 6, 6>::Zero();
     reorder.block<3, 3>(0, 3).setIdentity();
     reorder.block<3, 3>(3, 0).setIdentity();
     Eigen::Matrix<double, 6, 6> shift = Eigen::Matrix<double, 6, 6>::Identity();
     shift.block<3, 3>(0, 3) = -skew(covariance_reference_m - center);
-    const Eigen::Matrix<double, 6, 6> A = shift * reorder;
+    // A pure translation (rotation not estimated) is the same at every point: no shift.
+    const Eigen::Matrix<double, 6, 6> A =
+        rotate ? Eigen::Matrix<double, 6, 6>(shift * reorder) : reorder;
     result.covariance = A * cov_center * A.transpose();
   }
 
@@ -257,11 +349,12 @@ RegistrationResult IcpRegistration::registerPoints(const std::vector<Eigen::Vect
   if (kept < static_cast<std::size_t>(icp_.min_correspondences)) {
     failed.push_back(concat("too little overlap: ", kept, " correspondences"));
   }
-  if (!(result.min_eigenvalue >= icp_.min_hessian_eigenvalue)) {
-    failed.push_back(concat("degenerate geometry: smallest normalised Hessian eigenvalue ",
-                            result.min_eigenvalue, " < ", icp_.min_hessian_eigenvalue,
-                            " (direction ", eig.eigenvectors().col(0).transpose(),
-                            " in [rot*lever, trans])"));
+  if (result.unconstrained_directions > icp_.max_unconstrained_directions) {
+    failed.push_back(concat("degenerate geometry: ", result.unconstrained_directions,
+                            " directions with a normalised Hessian eigenvalue below ",
+                            result.eigenvalue_floor, " (at most ",
+                            icp_.max_unconstrained_directions,
+                            " allowed; directions in [rot*lever, ", "trans]: ", weak.str(), ")"));
   }
   if (result.correction_translation_m > icp_.max_translation_correction_m) {
     failed.push_back(concat("correction of ", result.correction_translation_m,

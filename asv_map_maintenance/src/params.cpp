@@ -27,6 +27,12 @@ MapMaintenanceParams readParams(asv_common::StrictConfig* c, const std::string& 
   auto& icp = p.icp;
   icp.max_correspondence_distance_m =
       c->getDouble(k("icp.matcher.max_correspondence_distance_m"), 0.001, 100.0);
+  icp.fine_correspondence_distance_m =
+      c->getDouble(k("icp.matcher.fine_correspondence_distance_m"), 0.001, 100.0);
+  if (icp.fine_correspondence_distance_m > icp.max_correspondence_distance_m) {
+    c->addError(k("icp.matcher.fine_correspondence_distance_m"),
+                "must not exceed max_correspondence_distance_m");
+  }
   icp.trim_keep_ratio = c->getDouble(k("icp.outlier_filter.trim_keep_ratio"), 0.05, 1.0);
   icp.coarse_sampling_ratio = c->getDouble(k("icp.matcher.coarse_sampling_ratio"), 0.01, 1.0);
   icp.max_iterations = c->getInt(k("icp.checkers.max_iterations"), 1, 1000);
@@ -38,13 +44,18 @@ MapMaintenanceParams readParams(asv_common::StrictConfig* c, const std::string& 
       c->getDouble(k("icp.checkers.max_translation_correction_m"), 0.0, kInf);
   icp.max_rotation_correction_rad =
       c->getDouble(k("icp.checkers.max_rotation_correction_rad"), 0.0, 3.15);
+  icp.prior_rotation_sigma_rad =
+      c->getDouble(k("icp.checkers.prior_rotation_sigma_rad"), 1e-6, 3.15);
   icp.overlap_distance_m = c->getDouble(k("icp.acceptance.overlap_distance_m"), 0.001, 100.0);
   icp.min_overlap_ratio = c->getDouble(k("icp.acceptance.min_overlap_ratio"), 0.0, 1.0);
   icp.min_hessian_eigenvalue = c->getDouble(k("icp.acceptance.min_hessian_eigenvalue"), 0.0, 1.0);
+  icp.normal_support_m = c->getDouble(k("icp.acceptance.normal_support_m"), 0.01, 100.0);
+  icp.max_unconstrained_directions =
+      c->getInt(k("icp.acceptance.max_unconstrained_directions"), 0, 5);
   icp.min_correspondences = c->getInt(k("icp.acceptance.min_correspondences"), 6, 10000000);
-  const std::string minimizer =
-      c->getString(k("icp.error_minimizer"), {"point_to_plane"});  // the one implemented
-  (void)minimizer;
+  icp.estimate_rotation =
+      c->getString(k("icp.error_minimizer"), {"point_to_plane", "point_to_plane_translation"}) !=
+      "point_to_plane_translation";
 
   auto& d = p.dynamic;
   d.prior_dynamic = c->getDouble(k("dynamic.prior_dynamic"), 0.001, 0.999);

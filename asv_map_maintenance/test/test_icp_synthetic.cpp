@@ -12,7 +12,7 @@ using namespace asv_map_maintenance;
 namespace {
 
 MapMaintenanceParams defaults() {
-  MapMaintenanceParams p;  // the struct defaults equal config/map_maintenance.yaml
+  MapMaintenanceParams p;  // struct defaults (as config/map_maintenance.yaml but the 1 m bound)
   return p;
 }
 

@@ -2,10 +2,16 @@
 // libpointmatcher chain: reading filters, k-d tree matcher, trimmed-distance outlier filter,
 // point-to-plane minimiser, counter / differential / bound checkers).
 //
-// A registration that does not converge, overlaps the map too little, is geometrically
-// degenerate (smallest eigenvalue of the normalised point-to-plane Hessian below a threshold, e.g.
-// a single wall) or corrects the prior by more than the bounds is rejected with the reason; the
-// caller keeps its prior.
+// Degeneracy-aware minimisation (the "solution remapping" of Zhang, Kaess and Singh, ICRA 2016):
+// each Gauss-Newton step is taken only along the eigenvectors of the normalised point-to-plane
+// Hessian whose eigenvalue reaches min_hessian_eigenvalue; along the others (the along-shore
+// translation when the laser sees the sloped bank and one wall) the geometry says nothing, so the
+// prior is kept there instead of letting ICP slide on noise. Such a registration is accepted as
+// partially constrained, with an uninformative covariance along the unconstrained directions.
+//
+// A registration that does not converge, overlaps the map too little, leaves more directions
+// unconstrained than max_unconstrained_directions (a single wall leaves three) or corrects the
+// prior by more than the bounds is rejected with the reason; the caller keeps its prior.
 #pragma once
 
 #include "asv_map_maintenance/params.h"
@@ -37,14 +43,28 @@ struct RegistrationResult {
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Identity();
   int iterations = 0;
   bool converged = false;
-  std::size_t reading_points = 0;         // after the density filters
-  std::size_t correspondences = 0;        // kept pairs of the last iteration
-  double overlap_ratio = 0.0;             // [-] reading points within overlap_distance_m of the map
-  double residual_rms_m = 0.0;            // [m] point-to-plane RMS of the kept pairs
-  double min_eigenvalue = 0.0;            // [-] smallest eigenvalue of the normalised Hessian
+  std::size_t reading_points = 0;   // after the density filters
+  std::size_t correspondences = 0;  // kept pairs of the last iteration
+  double overlap_ratio = 0.0;       // [-] reading points within overlap_distance_m of the map
+  double residual_rms_m = 0.0;      // [m] point-to-plane RMS of the kept pairs
+  double min_eigenvalue = 0.0;      // [-] smallest eigenvalue of the normalised Hessian
+  /// [-] eigenvalues of the normalised Hessian, ascending over the estimated directions (3 when
+  /// only the translation is estimated, then the rest 0); rotations scaled by the RMS lever arm,
+  /// so each is the mean squared component along the plane normals of a unit displacement.
+  Eigen::Matrix<double, 6, 1> eigenvalues = Eigen::Matrix<double, 6, 1>::Zero();
+  /// [-] eigenvalue below which a direction is unconstrained: min_hessian_eigenvalue, or the
+  /// floor that the residual noise creates through the map normals, (rms / normal_support_m)^2.
+  double eigenvalue_floor = 0.0;
+  /// Directions (eigenvectors) below eigenvalue_floor, along which the prior was kept.
+  int unconstrained_directions = 0;
   double correction_translation_m = 0.0;  // [m] displacement of the reading centroid vs prior
   double correction_rotation_rad = 0.0;   // [rad] rotation vs prior
 };
+
+/// Variance [m^2] reported along unconstrained directions, in the scaled variables (rotations
+/// times the RMS lever arm): no information (a fusing estimator gives it no weight there). Also
+/// used for the rotations when only the translation is estimated.
+constexpr double kUnconstrainedVariance = 1.0e6;
 
 class IcpRegistration {
  public:

@@ -31,20 +31,35 @@ struct MapFilterParams {
 
 /// Matching, outlier rejection, minimisation and checkers of the ICP chain.
 struct IcpParams {
-  double max_correspondence_distance_m = 1.0;  // [m] matcher: pairs farther apart are ignored
-  double trim_keep_ratio = 0.85;               // [-] TrimmedDist outlier filter: fraction kept
-  double coarse_sampling_ratio = 0.25;         // [-] coarse stage on this fraction of the reading
-                                               //     (1 = off), then the full reading
-  int max_iterations = 40;                     // [-] Counter checker
-  double min_translation_increment_m = 0.001;  // [m] Differential checker: converged below this
-  double min_rotation_increment_rad = 0.0001;  // [rad] Differential checker: converged below this
-  double max_translation_correction_m = 1.0;   // [m] Bound checker: |correction| w.r.t. the prior
-  double max_rotation_correction_rad = 0.35;   // [rad] Bound checker
-  double overlap_distance_m = 0.3;             // [m] a reading point overlaps the map within this
-  double min_overlap_ratio = 0.3;              // [-] accepted only with at least this overlap
-  double min_hessian_eigenvalue = 0.002;       // [-] smallest eigenvalue of the normalised
-                                               //     point-to-plane Hessian (degeneracy check)
-  int min_correspondences = 50;                // [-] fewer kept pairs is a rejection
+  /// Error minimizer "point_to_plane" (6 DOF; the shipped YAMLs) or "point_to_plane_translation"
+  /// (3 DOF: the prior's attitude is always kept). With 6 DOF, prior_rotation_sigma_rad decides
+  /// per sweep whether a rotation is better known from the sweep or from the prior.
+  bool estimate_rotation = true;
+  double max_correspondence_distance_m = 2.0;   // [m] matcher: pairs farther apart are ignored
+  double fine_correspondence_distance_m = 1.0;  // [m] after converging at the distance above, ICP
+                                                //     goes on with pairs closer than this
+  double trim_keep_ratio = 0.85;                // [-] TrimmedDist outlier filter: fraction kept
+  double coarse_sampling_ratio = 0.25;          // [-] coarse stage on this fraction of the reading
+                                                //     (1 = off), then the full reading
+  int max_iterations = 40;                      // [-] Counter checker
+  double min_translation_increment_m = 0.001;   // [m] Differential checker: converged below this
+  double min_rotation_increment_rad = 0.0001;   // [rad] Differential checker: converged below this
+  // [m] Bound checker: |correction| w.r.t. the prior (map_maintenance.yaml: 2.0 for the boat)
+  double max_translation_correction_m = 1.0;
+  double max_rotation_correction_rad = 0.35;  // [rad] Bound checker
+  double prior_rotation_sigma_rad = 0.5;      // [rad] how well the prior knows its attitude: a
+                                              //     rotation the sweep's residual RMS cannot pin
+                                              //     down better than this is kept at the prior
+  double overlap_distance_m = 0.3;            // [m] a reading point overlaps the map within this
+  double min_overlap_ratio = 0.3;             // [-] accepted only with at least this overlap
+  double min_hessian_eigenvalue = 0.002;      // [-] eigenvalue of the normalised point-to-plane
+                                              //     Hessian below which a direction counts as
+                                              //     unconstrained (prior kept along it)
+  double normal_support_m = 0.35;             // [m] spread of the neighbours of a map normal:
+                                              //     the eigenvalue floor is (residual RMS / this)^2
+  int max_unconstrained_directions = 1;       // [-] more unconstrained directions is a rejection
+                                              //     (a single wall leaves 3)
+  int min_correspondences = 50;               // [-] fewer kept pairs is a rejection
 };
 
 /// Dynamic-probability rule of Pomerleau et al. ICRA 2014 (ethzasl_icp_mapping DynamicMapper).
