@@ -1,21 +1,27 @@
 #!/usr/bin/env bash
 # The main job on the default mission, as `make demo` runs it (inside the devel environment):
-# the simulator writes an October and an April session of the default (windy) mission; each is
-# processed headless (three estimators, laser assembly, map maintenance; April continues
-# October's map) and evaluated against the simulated truth; figures and a summary go to results/.
+# the simulator writes three sessions months apart of the default (windy) mission (October 2013,
+# April 2014, October 2014; independent GPS offsets); each is processed headless (three
+# estimators, laser assembly, map maintenance; each session continues the previous map),
+# evaluated against the simulated truth, and passed to asv_map_anchoring's anchor_session, which
+# estimates the GPS offsets and refines the map's anchor; figures and a summary go to results/.
 set -euo pipefail
 results="${1:?usage: run_demo.sh <results-dir>}"
 mkdir -p "$results"
 results="$(cd "$results" && pwd)"
 scenario="$(rospack find asv_simulation)/config/scenarios/windy_waves.yaml"
-declare -A epoch=([october]=2013-10-10T10:00:00Z [april]=2014-04-16T10:00:00Z)
-declare -A seed=([october]=1 [april]=2)
+sessions=(october april october2014)
+declare -A epoch=([october]=2013-10-10T10:00:00Z [april]=2014-04-16T10:00:00Z
+  [october2014]=2014-10-09T10:00:00Z)
+declare -A seed=([october]=1 [april]=2 [october2014]=3)
+declare -A scene=([october]=october [april]=april [october2014]=october)
 previous_map=()
-for session in october april; do
+previous_anchor=()
+for session in "${sessions[@]}"; do
   out="$results/$session"
   mkdir -p "$out/figures"
   echo "demo: simulating the $session session (seed ${seed[$session]})"
-  rosrun asv_simulation simulate_mission --scenario "$scenario" --session "$session" \
+  rosrun asv_simulation simulate_mission --scenario "$scenario" --session "${scene[$session]}" \
     --start-epoch "${epoch[$session]}" --seed "${seed[$session]}" --output "$out/mission.bag"
   rosrun asv_simulation plot_mission.py "$out/mission.bag" "$out/figures/mission_truth_and_gps.png"
   echo "demo: processing the $session session"
@@ -25,6 +31,19 @@ for session in october april; do
   rosrun asv_headless plot_map.py "$out/map.pcd" "$out/figures/map_top_view.png" \
     --trajectory "$out/trajectories/mbcf.tum"
   previous_map=(--previous-map "$out/map.pcd")
+  # Beyond the paper: the GPS offsets and the map's anchor from this session's registrations.
+  echo "demo: anchoring the map with the $session session"
+  start=()
+  if [ ${#previous_anchor[@]} -eq 0 ]; then start=(--map-started-at "$(cat "$out/map_started_at.txt")"); fi
+  rosrun asv_map_anchoring anchor_session --estimator "$out/trajectories/mbcf.tum" \
+    --gps "$out/trajectories/gps.tum" --registrations "$out/registrations.csv" \
+    --session-id "$session" "${previous_anchor[@]}" "${start[@]}" --map-file map.pcd \
+    --anchor-out "$out/map.pcd.anchor.yaml" --states-out "$out/anchoring_states.csv" \
+    --trajectory-out "$out/trajectories/anchored.tum" --summary-out "$out/anchoring.md" > /dev/null
+  rosrun asv_map_anchoring plot_offsets.py "$out/anchoring_states.csv" \
+    --gps "$out/trajectories/gps.tum" --truth "$out/trajectories/ground_truth.tum" \
+    --out "$out/figures/gps_offsets.png"
+  previous_anchor=(--anchor-in "$out/map.pcd.anchor.yaml")
 done
 
 # The pole experiment (paper Section 3.2, Fig. 6): thrusters off, rocking in the waves, the
@@ -48,15 +67,25 @@ tmp="$(mktemp "$results/.summary.XXXXXX")"
 {
   echo "# ASV demo results"
   echo
-  echo "Produced by \`make demo\`: the default mission (\`windy_waves.yaml\`) simulated for an"
-  echo "October and an April session, each processed by \`process_bag\` (IC, MB3D, MBCF, laser"
-  echo "assembly with MBCF poses, ICP map maintenance; April continues October's map)."
-  for session in october april; do
+  echo "Produced by \`make demo\`: the default mission (\`windy_waves.yaml\`) simulated for three"
+  echo "sessions months apart (October 2013, April 2014, October 2014), each processed by"
+  echo "\`process_bag\` (IC, MB3D, MBCF, laser assembly with MBCF poses, ICP map maintenance; each"
+  echo "session continues the previous map) and by \`anchor_session\` (GPS offsets and map anchor)."
+  for session in "${sessions[@]}"; do
     echo
     sed 's/^## /### /; s/^# Session/## Session/' "$results/$session/summary.md"
     echo
+    echo "### Anchoring (asv_map_anchoring): median position error against the truth"
+    echo
+    rosrun asv_map_anchoring anchoring_errors.py --truth "$results/$session/trajectories/ground_truth.tum" \
+      "gps=$results/$session/trajectories/gps.tum" "ic=$results/$session/trajectories/ic.tum" \
+      "mb3d=$results/$session/trajectories/mb3d.tum" "mbcf=$results/$session/trajectories/mbcf.tum" \
+      "anchored=$results/$session/trajectories/anchored.tum"
+    echo
+    grep -E '^anchor a = ' "$results/$session/anchoring.md" || true
+    echo
     echo "Figures: \`$session/figures/\` (top_view.png, metrics_boxplot.png, map_top_view.png,"
-    echo "mission_truth_and_gps.png); trajectories: \`$session/trajectories/\`."
+    echo "mission_truth_and_gps.png, gps_offsets.png); trajectories: \`$session/trajectories/\`."
   done
   echo
   echo "## Pole experiment (pole_drift.yaml, 100 s, thrusters off)"
