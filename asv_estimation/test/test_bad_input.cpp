@@ -543,6 +543,7 @@ RunResult runFilter(const std::string& kind, const Case* c) {
       EXPECT_NE(stat.message.find("1 restart(s) on a new timeline"), std::string::npos)
           << stat.message;
       EXPECT_EQ(diagnosticValue(stat, "resets"), std::to_string(resets_before + 1));
+      EXPECT_EQ(adapter.status(ros::Time(kEpochS))->resets, resets_before + 1);
     } else {
       EXPECT_EQ(filter.resets(), resets_before);
     }

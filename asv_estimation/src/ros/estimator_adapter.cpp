@@ -127,6 +127,7 @@ asv_msgs::EstimatorStatusPtr EstimatorAdapter::status(const ros::Time& stamp) co
   status->header.stamp = stamp;
   status->estimator = filter_->name();
   status->initialized = filter_->initialized();
+  status->resets = filter_->resets();
   for (std::size_t i = 0; i < kSensorCount; ++i) {
     const Sensor sensor = static_cast<Sensor>(i);
     if (sensor == Sensor::kThrusters && !usesThrusters()) continue;
