@@ -101,7 +101,7 @@ if(CATKIN_ENABLE_TESTING)
     ASV_SHARED_DIR_DEFAULT="${CMAKE_CURRENT_SOURCE_DIR}/../../shared"
     ASV_PACKAGE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   foreach(_test test_kd_tree test_icp_synthetic test_icp_real test_dynamic test_map_io test_config
-      test_maintainer test_dynamic_reuse)
+      test_maintainer test_dynamic_reuse test_dynamic_nearest)
     catkin_add_gtest(${PROJECT_NAME}_${_test} test/${_test}.cpp test/test_scenes.cpp)
     target_link_libraries(${PROJECT_NAME}_${_test} ${PROJECT_NAME}_core ${GTEST_MAIN_LIBRARIES})
     target_compile_definitions(${PROJECT_NAME}_${_test} PRIVATE ${ASV_TEST_DEFINITIONS})

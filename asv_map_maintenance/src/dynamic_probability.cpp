@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#if defined(__SSE__)
+#include <xmmintrin.h>
+#endif
 #include <limits>
 
 namespace asv_map_maintenance {
@@ -96,6 +100,368 @@ bool chunkMayReach(const Chunk& c, const Eigen::Vector3f& center, float radius_m
   }
   return false;
 }
+// Exact nearest-ray search of one chunk: the unit ray directions about the chunk's mean origin
+// binned in a dense 3D grid of cubes over their bounding box (no trigonometry per query). The
+// angle a between unit vectors is monotonic in their chord |d1 - d2| = 2 sin(a / 2), and the
+// distance from a query direction to a cell's box is a true lower bound of the chord to any
+// direction in it: cells (rows along x) farther than the best chord so far are skipped, so the
+// answer is the ray of largest cos(angle) independent of the visiting order (first one on a tie).
+typedef float Lanes4 __attribute__((vector_size(16)));
+typedef std::int32_t Ints4 __attribute__((vector_size(16)));
+inline Ints4 reinterpretAsInts(Lanes4 v) {
+  Ints4 i;
+  std::memcpy(&i, &v, sizeof(i));
+  return i;
+}
+inline Lanes4 reinterpretAsLanes(Ints4 i) {
+  Lanes4 v;
+  std::memcpy(&v, &i, sizeof(v));
+  return v;
+}
+
+// better ? d2 : best per lane, as one packed minimum where the target has one.
+inline Lanes4 lanesMin(Lanes4 d2, Lanes4 best) {
+#if defined(__SSE__)
+  return reinterpret_cast<Lanes4>(
+      _mm_min_ps(reinterpret_cast<__m128>(d2), reinterpret_cast<__m128>(best)));
+#else
+  return d2 < best ? d2 : best;
+#endif
+}
+
+// One slot range of the gathered rays for kGroupLanes query directions: each lane keeps its
+// smallest squared chord and the lowest slot reaching it (slots ascend within and across ranges).
+constexpr int kGroupLanes = 16;
+struct LaneState {
+  alignas(32) float x[kGroupLanes], y[kGroupLanes], z[kGroupLanes];  // query directions
+  alignas(32) float best_d2[kGroupLanes];                            // smallest squared chord
+  alignas(32) std::int32_t best[kGroupLanes];                        // its slot, or -1
+};
+struct SlotRange {
+  std::int32_t begin, end;
+};
+using ScanKernel = void (*)(const float* xs, const float* ys, const float* zs,
+                            const SlotRange* ranges, int n_ranges, LaneState* lanes);
+
+// 4 lanes per vector (GCC/Clang vector extensions: SSE2 on x86-64, NEON on ARM).
+void scanRanges4(const float* xs, const float* ys, const float* zs, const SlotRange* ranges,
+                 int n_ranges, LaneState* st) {
+  constexpr int kVectors = kGroupLanes / 4;
+  Lanes4 lane_x[kVectors], lane_y[kVectors], lane_z[kVectors], best_d2[kVectors];
+  Ints4 best[kVectors];
+  std::memcpy(lane_x, st->x, sizeof(lane_x));
+  std::memcpy(lane_y, st->y, sizeof(lane_y));
+  std::memcpy(lane_z, st->z, sizeof(lane_z));
+  std::memcpy(best_d2, st->best_d2, sizeof(best_d2));
+  std::memcpy(best, st->best, sizeof(best));
+  for (int r = 0; r < n_ranges; ++r) {
+    for (std::int32_t k = ranges[r].begin; k < ranges[r].end; ++k) {
+      const Lanes4 x = Lanes4{} + xs[k], y = Lanes4{} + ys[k], z = Lanes4{} + zs[k];
+      const Ints4 slot = Ints4{} + k;
+      for (int v = 0; v < kVectors; ++v) {
+        const Lanes4 dx = x - lane_x[v], dy = y - lane_y[v], dz = z - lane_z[v];
+        const Lanes4 d2 = dx * dx + dy * dy + dz * dz;
+        const Ints4 better = d2 < best_d2[v];  // strictly nearer: the lowest slot wins a tie
+        best_d2[v] = lanesMin(d2, best_d2[v]);
+        best[v] = better ? slot : best[v];
+      }
+    }
+  }
+  std::memcpy(st->best_d2, best_d2, sizeof(best_d2));
+  std::memcpy(st->best, best, sizeof(best));
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+// The same arithmetic 8 lanes wide, for CPUs with AVX2 (chosen at run time; no FMA, so every
+// lane rounds exactly as in scanRanges4 and the answers are identical).
+typedef float Lanes8 __attribute__((vector_size(32)));
+typedef std::int32_t Ints8 __attribute__((vector_size(32)));
+__attribute__((target("avx2"))) void scanRanges8(const float* xs, const float* ys, const float* zs,
+                                                 const SlotRange* ranges, int n_ranges,
+                                                 LaneState* st) {
+  constexpr int kVectors = kGroupLanes / 8;
+  Lanes8 lane_x[kVectors], lane_y[kVectors], lane_z[kVectors], best_d2[kVectors];
+  Ints8 best[kVectors];
+  std::memcpy(lane_x, st->x, sizeof(lane_x));
+  std::memcpy(lane_y, st->y, sizeof(lane_y));
+  std::memcpy(lane_z, st->z, sizeof(lane_z));
+  std::memcpy(best_d2, st->best_d2, sizeof(best_d2));
+  std::memcpy(best, st->best, sizeof(best));
+  for (int r = 0; r < n_ranges; ++r) {
+    for (std::int32_t k = ranges[r].begin; k < ranges[r].end; ++k) {
+      const Lanes8 x = Lanes8{} + xs[k], y = Lanes8{} + ys[k], z = Lanes8{} + zs[k];
+      const Ints8 slot = Ints8{} + k;
+      for (int v = 0; v < kVectors; ++v) {
+        const Lanes8 dx = x - lane_x[v], dy = y - lane_y[v], dz = z - lane_z[v];
+        const Lanes8 d2 = dx * dx + dy * dy + dz * dz;
+        const Ints8 better = d2 < best_d2[v];
+        best_d2[v] = better ? d2 : best_d2[v];
+        best[v] = better ? slot : best[v];
+      }
+    }
+  }
+  std::memcpy(st->best_d2, best_d2, sizeof(best_d2));
+  std::memcpy(st->best, best, sizeof(best));
+}
+#endif
+
+ScanKernel scanKernel() {
+#if defined(__x86_64__) && defined(__GNUC__)
+  static const ScanKernel kernel = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") ? &scanRanges8 : &scanRanges4;
+  }();
+  return kernel;
+#else
+  return &scanRanges4;
+#endif
+}
+
+class DirectionGrid {
+ public:
+  void build(const Chunk& c, float bin_rad) {
+    const std::size_t n = c.items.size();
+    lo_ = Eigen::Vector3f::Constant(1.f);
+    Eigen::Vector3f hi = Eigen::Vector3f::Constant(-1.f);
+    for (const Eigen::Vector3f& d : c.item_dirs) {
+      lo_ = lo_.cwiseMin(d);
+      hi = hi.cwiseMax(d);
+    }
+    // Cells about one search angle wide; coarser when that would exceed kMaxCells (small angles).
+    cell_m_ = std::max(bin_rad, 1e-3f);
+    const Eigen::Vector3f extent = (hi - lo_).cwiseMax(0.f);
+    const auto cellsFor = [&](float h) -> Eigen::Array3d {
+      return (extent / h).array().floor().cast<double>() + 1.0;
+    };
+    while (cellsFor(cell_m_).prod() > kMaxCells) cell_m_ *= 1.25f;
+    inv_cell_ = 1.f / cell_m_;
+    const Eigen::Array3d dims = cellsFor(cell_m_);
+    nx_ = static_cast<int>(dims[0]);
+    ny_ = static_cast<int>(dims[1]);
+    nz_ = static_cast<int>(dims[2]);
+    const std::size_t n_cells = static_cast<std::size_t>(nx_) * ny_ * nz_;
+    cell_start_.assign(n_cells + 1, 0);
+    cell_of_.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const Eigen::Vector3f& d = c.item_dirs[k];
+      const std::int32_t cell =
+          cellIndex(clampCell(d.x() - lo_.x(), nx_), clampCell(d.y() - lo_.y(), ny_),
+                    clampCell(d.z() - lo_.z(), nz_));
+      cell_of_[k] = cell;
+      ++cell_start_[static_cast<std::size_t>(cell) + 1];
+    }
+    for (std::size_t k = 0; k < n_cells; ++k) cell_start_[k + 1] += cell_start_[k];
+    x_.resize(n);
+    y_.resize(n);
+    z_.resize(n);
+    reading_.resize(n);
+    fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::int32_t slot = fill_[cell_of_[k]]++;
+      x_[slot] = c.item_dirs[k].x();
+      y_[slot] = c.item_dirs[k].y();
+      z_[slot] = c.item_dirs[k].z();
+      reading_[slot] = c.items[k];
+    }
+  }
+
+  /// Squared chord 4 sin^2(margin / 2) of unit vectors `margin_rad` apart: by its series for the
+  /// small margins of the rule (truncated after a positive term: never below the exact value by
+  /// more than float rounding), exactly beyond.
+  static float chord2OfMargin(float margin_rad) {
+    const float m2 = margin_rad * margin_rad;
+    if (margin_rad < 0.3f) return m2 * (1.f - m2 * (1.f / 12.f) * (1.f - m2 * (1.f / 30.f)));
+    const float half_sin = std::sin(0.5f * (margin_rad < kPi ? margin_rad : kPi));
+    return 4.f * half_sin * half_sin;
+  }
+
+  /// Slot of the ray nearest to unit direction `dir` (smallest squared chord, the lowest slot
+  /// among exact ties) among those closer than squared chord `chord2_max`, or -1. Chords are
+  /// computed from coordinate differences: unlike a dot product near 1 they resolve angles far
+  /// below the ray spacing.
+  std::int32_t nearest(const Eigen::Vector3f& dir, float chord2_max) const {
+    float best_d2 = chord2_max;
+    std::int32_t best = -1;
+    // Squared chord bound of the search, slightly widened for float rounding of the unit
+    // lengths and of the cell assignment (never narrows the search).
+    float chord2 = best_d2 + kChord2Slack;
+    const float px = dir.x() - lo_.x(), py = dir.y() - lo_.y(), pz = dir.z() - lo_.z();
+    const float reach = std::sqrt(chord2);
+    if (px + reach < 0.f || py + reach < 0.f || pz + reach < 0.f) return -1;
+    const int own_y = clampCell(py, ny_), own_z = clampCell(pz, nz_);
+    const auto scanRow = [&](int iy, int iz, float gz2) {
+      const float gy = gap(py, iy);
+      const float rest2 = chord2 - gy * gy - gz2;
+      if (rest2 <= 0.f) return;
+      const float half_x = std::sqrt(rest2);
+      if (px + half_x < 0.f) return;
+      const int x_first = clampCell(px - half_x, nx_), x_last = clampCell(px + half_x, nx_);
+      const std::int32_t row = cellIndex(0, iy, iz);
+      const std::int32_t k_end = cell_start_[row + x_last + 1];
+      for (std::int32_t k = cell_start_[row + x_first]; k < k_end; ++k) {
+        const float dx = x_[k] - dir.x(), dy = y_[k] - dir.y(), dz = z_[k] - dir.z();
+        const float d2 = dx * dx + dy * dy + dz * dz;
+        if (d2 < best_d2 || (d2 == best_d2 && k < best)) {
+          best_d2 = d2;
+          best = k;
+        }
+      }
+      chord2 = std::min(chord2, best_d2 + kChord2Slack);
+    };
+    // The query's own row first: its best ray usually bounds the rest of the search to a few
+    // neighbouring rows, whose ranges are therefore taken after it (and shrink as it goes on).
+    const float own_gz = gap(pz, own_z);
+    scanRow(own_y, own_z, own_gz * own_gz);
+    const float reach_after = std::sqrt(chord2);
+    const int z_first = clampCell(pz - reach_after, nz_), z_last = clampCell(pz + reach_after, nz_);
+    for (int iz = z_first; iz <= z_last; ++iz) {
+      const float gz = gap(pz, iz);
+      const float rest_y2 = chord2 - gz * gz;
+      if (rest_y2 <= 0.f) continue;
+      const float half_y = std::sqrt(rest_y2);
+      if (py + half_y < 0.f) continue;
+      const int y_first = clampCell(py - half_y, ny_), y_last = clampCell(py + half_y, ny_);
+      for (int iy = y_first; iy <= y_last; ++iy) {
+        if (iy != own_y || iz != own_z) scanRow(iy, iz, gz * gz);
+      }
+    }
+    return best;
+  }
+
+  /// nearest() for `n` <= kGroup unit directions at once (`out[i]` the slot or -1; the same
+  /// answers). The rays within a small radius of the group's mean direction are gathered once
+  /// and every direction takes the nearest of them, lanes side by side; an answer is kept when
+  /// the triangle inequality on chords proves that no nearer ray lies outside the gathered
+  /// ball, else (a direction in a gap of the sweep) that direction is searched alone.
+  void nearestGroup(const Eigen::Vector3f* dirs, const float* chord2_max, int n,
+                    std::int32_t* out) const {
+    Eigen::Vector3f centre = Eigen::Vector3f::Zero();
+    float chord2_hi = 0.f, chord2_lo = 4.f;  // largest and smallest squared chord bound
+    for (int i = 0; i < n; ++i) {
+      centre += dirs[i];
+      chord2_hi = std::max(chord2_hi, chord2_max[i]);
+      chord2_lo = std::min(chord2_lo, chord2_max[i]);
+    }
+    const float search_chord = std::sqrt(chord2_hi + kChord2Slack);
+    const float first_chord = std::sqrt(chord2_lo + kChord2Slack);
+    const float centre_norm = centre.norm();
+    float offset[kGroup];  // chord from each direction to the mean direction
+    float spread = 0.f;
+    if (centre_norm > 0.f) {
+      centre /= centre_norm;
+      for (int i = 0; i < n; ++i) {
+        offset[i] = (dirs[i] - centre).norm();
+        spread = std::max(spread, offset[i]);
+      }
+    }
+    // Widely spread directions would gather too many rays: the group is halved (consecutive
+    // queries are neighbours in the map's leaf order, so halves are tighter), down to single
+    // searches.
+    if (!(centre_norm > 0.f) || spread > kMaxGroupSpread || n == 1) {
+      if (n > 2) {
+        nearestGroup(dirs, chord2_max, n / 2, out);
+        nearestGroup(dirs + n / 2, chord2_max + n / 2, n - n / 2, out + n / 2);
+        return;
+      }
+      for (int i = 0; i < n; ++i) out[i] = nearest(dirs[i], chord2_max[i]);
+      return;
+    }
+    // Every ray within `radius` of the mean direction is scanned (box bounds are true lower
+    // bounds); within spread + search_chord that is all a direction may take.
+    const float full_radius = spread * (1.f + 1e-5f) + search_chord + 1e-6f;
+    const float radius =
+        std::min(full_radius, spread * (1.f + 1e-5f) + kFirstChordFraction * first_chord);
+    const float radius2 = radius * radius;
+    const float px = centre.x() - lo_.x(), py = centre.y() - lo_.y(), pz = centre.z() - lo_.z();
+    LaneState lanes;  // idle lanes repeat the last direction
+    for (int i = 0; i < kGroup; ++i) {
+      const int src = std::min(i, n - 1);
+      lanes.x[i] = dirs[src].x();
+      lanes.y[i] = dirs[src].y();
+      lanes.z[i] = dirs[src].z();
+      lanes.best_d2[i] = chord2_max[src];
+      lanes.best[i] = -1;
+    }
+    const ScanKernel kernel = scanKernel();
+    constexpr int kMaxRanges = 64;
+    SlotRange ranges[kMaxRanges];
+    int n_ranges = 0;
+    const auto scanRange = [&](std::int32_t k_begin, std::int32_t k_end) {
+      if (k_end <= k_begin) return;
+      ranges[n_ranges++] = SlotRange{k_begin, k_end};
+      if (n_ranges == kMaxRanges) {
+        kernel(x_.data(), y_.data(), z_.data(), ranges, n_ranges, &lanes);
+        n_ranges = 0;
+      }
+    };
+    if (px + radius >= 0.f && py + radius >= 0.f && pz + radius >= 0.f) {
+      const int z_first = clampCell(pz - radius, nz_), z_last = clampCell(pz + radius, nz_);
+      for (int iz = z_first; iz <= z_last; ++iz) {
+        const float gz = gap(pz, iz);
+        const float rest_y2 = radius2 - gz * gz;
+        if (rest_y2 <= 0.f) continue;
+        const float half_y = std::sqrt(rest_y2);
+        if (py + half_y < 0.f) continue;
+        const int y_first = clampCell(py - half_y, ny_), y_last = clampCell(py + half_y, ny_);
+        for (int iy = y_first; iy <= y_last; ++iy) {
+          const float gy = gap(py, iy);
+          const float rest2 = rest_y2 - gy * gy;
+          if (rest2 <= 0.f) continue;
+          const float half_x = std::sqrt(rest2);
+          if (px + half_x < 0.f) continue;
+          const int x_first = clampCell(px - half_x, nx_), x_last = clampCell(px + half_x, nx_);
+          const std::int32_t row = cellIndex(0, iy, iz);
+          scanRange(cell_start_[row + x_first], cell_start_[row + x_last + 1]);
+        }
+      }
+    }
+    if (n_ranges > 0) kernel(x_.data(), y_.data(), z_.data(), ranges, n_ranges, &lanes);
+    const bool complete = radius >= full_radius;
+    for (int i = 0; i < n; ++i) {
+      const std::int32_t slot = lanes.best[i];
+      // Any ray at least as near as the one found lies within its chord + offset of the mean.
+      // (chord found + offset < radius, compared squared.)
+      const float room = radius * (1.f - 1e-5f) - 2e-6f - offset[i];
+      const bool proven = complete || (slot >= 0 && room > 0.f && lanes.best_d2[i] < room * room);
+      out[i] = proven ? slot : nearest(dirs[i], chord2_max[i]);
+    }
+  }
+
+  static constexpr int kGroup = kGroupLanes;
+
+  std::int32_t readingOf(std::int32_t slot) const { return reading_[slot]; }
+
+ private:
+  static constexpr double kMaxCells = 4e6;
+  static constexpr float kChord2Slack = 4e-6f;  // [-] (chord of unit vectors)^2
+  // [-] chord spread of a group's directions above which they are searched one by one
+  static constexpr float kMaxGroupSpread = 0.03f;
+  // [-] radius of the first gathering beyond the spread, as a fraction of the smallest chord
+  // bound: about the ray spacing for the default sweep (a larger one costs more rays per group,
+  // a smaller one more single searches; never changes an answer)
+  static constexpr float kFirstChordFraction = 0.3f;
+
+  // Cell of coordinate `offset` (from the grid's low corner), clamped to [0, n).
+  int clampCell(float offset, int n) const {
+    const float f = offset * inv_cell_;
+    if (!(f > 0.f)) return 0;
+    if (f >= static_cast<float>(n - 1)) return n - 1;
+    return static_cast<int>(f);
+  }
+  std::int32_t cellIndex(int ix, int iy, int iz) const { return (iz * ny_ + iy) * nx_ + ix; }
+  // Distance from coordinate `offset` to cell `i`'s interval.
+  float gap(float offset, int i) const {
+    const float lo = static_cast<float>(i) * cell_m_;
+    return std::max(0.f, std::max(lo - offset, offset - (lo + cell_m_)));
+  }
+
+  Eigen::Vector3f lo_ = Eigen::Vector3f::Zero();
+  float cell_m_ = 1.f, inv_cell_ = 1.f;
+  int nx_ = 1, ny_ = 1, nz_ = 1;
+  std::vector<std::int32_t> cell_start_, cell_of_, fill_, reading_;
+  std::vector<float> x_, y_, z_;
+};
+
 // The occlusion test of updatedDynamicProbability(), shared so that the updater can skip the
 // angle (acos) of the many occluded pairs with exactly the same decision.
 inline bool occludedByReading(const DynamicParams& p, float read_range_m, float map_range_m) {
@@ -105,13 +471,13 @@ inline bool occludedByReading(const DynamicParams& p, float read_range_m, float 
 }
 }  // namespace
 
-float updatedDynamicProbability(const DynamicParams& p, float p_dynamic,
-                                const Eigen::Vector3f& read_rel, const Eigen::Vector3f& map_rel,
-                                float angle_rad, const Eigen::Vector3f& normal, bool* updated,
-                                bool* confirmed) {
-  const float read_range = read_rel.norm();
-  const float map_range = map_rel.norm();
-  const float delta = (read_rel - map_rel).norm();
+namespace {
+// The rule with the pair's ranges already known: read_range = |read_rel|, map_range = |map_rel|,
+// delta = |read_rel - map_rel| [m].
+inline float ruleWithRanges(const DynamicParams& p, float p_dynamic, float read_range,
+                            float map_range, float delta, const Eigen::Vector3f& map_rel,
+                            float angle_rad, const Eigen::Vector3f& normal, bool* updated,
+                            bool* confirmed) {
   const float eps_d = static_cast<float>(p.eps_d);
   const float d_max = static_cast<float>(p.eps_a) * read_range;
   *confirmed = delta < eps_d;
@@ -155,6 +521,15 @@ float updatedDynamicProbability(const DynamicParams& p, float p_dynamic,
   if (!(sum > 0.f)) return p_dynamic;
   return dyn / sum;
 }
+}  // namespace
+
+float updatedDynamicProbability(const DynamicParams& p, float p_dynamic,
+                                const Eigen::Vector3f& read_rel, const Eigen::Vector3f& map_rel,
+                                float angle_rad, const Eigen::Vector3f& normal, bool* updated,
+                                bool* confirmed) {
+  return ruleWithRanges(p, p_dynamic, read_rel.norm(), map_rel.norm(), (read_rel - map_rel).norm(),
+                        map_rel, angle_rad, normal, updated, confirmed);
+}
 
 DynamicProbabilityUpdater::DynamicProbabilityUpdater(const DynamicParams& params) : p_(params) {}
 
@@ -195,17 +570,12 @@ DynamicUpdateStats DynamicProbabilityUpdater::updateImpl(const Sweep& sweep, Poi
   const int n_rows = static_cast<int>(std::ceil(kPi / bin));
   std::vector<int> row_cols(n_rows);
   std::vector<float> row_cos_min(n_rows);
-  std::vector<float> row_bottom_rad(n_rows);  // lower elevation edge of each row
-  std::vector<float> row_col_width_rad(n_rows);
   for (int r = 0; r < n_rows; ++r) {
     const float lo = -kPi / 2 + bin * static_cast<float>(r);
     const float hi = std::min(kPi / 2, lo + bin);
     const float cos_min = std::max(0.f, std::min(std::cos(lo), std::cos(hi)));
     row_cos_min[r] = cos_min;
     row_cols[r] = std::max(1, static_cast<int>(std::floor(2.f * kPi * cos_min / bin)));
-    // The same float expressions the search evaluated per row before, computed once.
-    row_bottom_rad[r] = -kPi / 2 + bin * static_cast<float>(r);
-    row_col_width_rad[r] = 2.f * kPi / static_cast<float>(row_cols[r]);
   }
   const float inv_bin = 1.f / bin;
   const auto rowOf = [&](float elevation) {
@@ -220,10 +590,12 @@ DynamicUpdateStats DynamicProbabilityUpdater::updateImpl(const Sweep& sweep, Poi
     const std::size_t begin = i;
     const Eigen::Vector3f first = sweep.origins[i];
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    while (i < n_read && (sweep.origins[i] - first).norm() <= chunk_m) {
+    // At least the first reading is taken, so that a non-finite origin (no distance is <= a
+    // NaN) cannot stall the loop.
+    do {
       sum += sweep.origins[i].cast<double>();
       ++i;
-    }
+    } while (i < n_read && (sweep.origins[i] - first).norm() <= chunk_m);
     const std::size_t end = i;
     c.origin = (sum / static_cast<double>(end - begin)).cast<float>();
     std::vector<std::pair<int, int>> row_col(end - begin, std::make_pair(-1, -1));
@@ -231,7 +603,9 @@ DynamicUpdateStats DynamicProbabilityUpdater::updateImpl(const Sweep& sweep, Poi
       c.origin_spread_m = std::max(c.origin_spread_m, (sweep.origins[j] - c.origin).norm());
       const Eigen::Vector3f v = sweep.points[j] - c.origin;
       const float r = v.norm();
-      if (r <= 0.f) continue;
+      // A reading at its origin has no direction; a non-finite one (an unsanitised sweep) is
+      // left out of the chunk's grids rather than poisoning their bounds.
+      if (!(r > 0.f) || !std::isfinite(r)) continue;
       c.max_range_m = std::max(c.max_range_m, r);
       const float s = std::max(-1.f, std::min(1.f, v.z() / r));
       c.sin_el_min = std::min(c.sin_el_min, s);
@@ -290,9 +664,11 @@ DynamicUpdateStats DynamicProbabilityUpdater::updateImpl(const Sweep& sweep, Poi
   const float eps_a = static_cast<float>(p_.eps_a);
   // Unit ray directions from each reading point's own origin.
   ray_dirs_.resize(n_read);
+  std::vector<float> read_range_m(n_read);  // [m] each reading's range from its own origin
   for (std::size_t j = 0; j < n_read; ++j) {
     const Eigen::Vector3f u = sweep.points[j] - sweep.origins[j];
     const float n = u.norm();
+    read_range_m[j] = n;
     ray_dirs_[j] = n > 0.f ? Eigen::Vector3f(u / n) : Eigen::Vector3f::Zero();
   }
   // Map points that any chunk could update: within the farthest chunk cutoff of the sweep centre.
@@ -315,110 +691,64 @@ DynamicUpdateStats DynamicProbabilityUpdater::updateImpl(const Sweep& sweep, Poi
     if ((pos[m] - centre).squaredNorm() <= reach * reach)
       candidates_.push_back(static_cast<std::int32_t>(m));
   }
-  // The rule for one map point and one chunk: the nearest ray of the chunk within max_angle (plus
-  // the origin parallax) replaces the point's best so far when nearer in angle.
+  // The rule for one map point and one chunk: the ray of the chunk nearest in angle about the
+  // chunk's mean origin, among those within margin = bin + origin spread / range, replaces the
+  // point's best so far when nearer in angle seen from its own origin.
+  DirectionGrid grid;
+  // Queries of one chunk collected in visiting order (map points close to each other) and
+  // answered kGroup at a time.
+  constexpr int kGroup = DirectionGrid::kGroup;
+  std::int32_t batch_m[kGroup];
+  Eigen::Vector3f batch_q[kGroup], batch_dir[kGroup];
+  float batch_chord2[kGroup];  // squared chord of each query's margin
+  std::int32_t batch_slot[kGroup];
+  int batch_n = 0;
+  const auto flush = [&]() {
+    grid.nearestGroup(batch_dir, batch_chord2, batch_n, batch_slot);
+    for (int i = 0; i < batch_n; ++i) {
+      if (batch_slot[i] < 0) continue;
+      const std::int32_t m = batch_m[i];
+      const std::int32_t j = grid.readingOf(batch_slot[i]);
+      const Eigen::Vector3f w = batch_q[i] - sweep.origins[j];
+      const float cos_angle = ray_dirs_[j].dot(w) / w.norm();
+      if (cos_angle > best_cos_[m]) {
+        best_cos_[m] = cos_angle;
+        best_reading_[m] = j;
+        touched_first = std::min(touched_first, m);
+        touched_last = std::max(touched_last, m);
+      }
+    }
+    batch_n = 0;
+  };
   const auto searchChunk = [&](const Chunk& c, float cutoff2, std::int32_t m,
                                const Eigen::Vector3f& q) {
     const Eigen::Vector3f v = q - c.origin;
     const float r2 = v.squaredNorm();
     if (r2 > cutoff2 || r2 < 1e-8f) return;
-    const float r = std::sqrt(r2);
-    const float s = v.z() / r;
+    const float inv_r = 1.f / std::sqrt(r2);
+    const float s = v.z() * inv_r;
     // Direction error of using the chunk's mean origin instead of the point's own.
-    const float margin = bin + c.origin_spread_m / r;
+    const float margin = bin + c.origin_spread_m * inv_r;
+    // |sin a - sin b| <= |a - b|: no ray of the chunk's elevation band is within margin.
     if (s < c.sin_el_min - margin || s > c.sin_el_max + margin) return;
-    const float el = std::asin(std::max(-1.f, std::min(1.f, s)));
-    const float az = std::atan2(v.y(), v.x());
-    // Exactly the cells that overlap [el - margin, el + margin] x [az - span, az + span].
-    const int row_first = std::max(c.row_lo, rowOf(el - margin));
-    const int row_last = std::min(c.row_hi, rowOf(el + margin));
-    // The nearest ray is picked in the chunk's frame (unit directions about the mean origin,
-    // one dot product per candidate); its angle is then recomputed from its own origin.
-    const Eigen::Vector3f map_dir = v / r;
-    // cos(margin) to fourth order: margin is a few hundredths of a radian.
-    const float margin2 = margin * margin;
-    float best_pre = 1.f - 0.5f * margin2 + margin2 * margin2 / 24.f;
-    std::int32_t best_k = -1;
-    const auto scanCell = [&](std::int32_t cell) {
-      for (std::int32_t k = c.cell_start[cell]; k < c.cell_start[cell + 1]; ++k) {
-        const float cos_pre = c.item_dirs[k].dot(map_dir);
-        if (cos_pre > best_pre) {
-          best_pre = cos_pre;
-          best_k = k;
-        }
-      }
-    };
-    // The point's own cell first: its best ray usually bounds the search so tightly that the
-    // neighbouring cells are skipped by their distance lower bound.
-    const int own_row = rowOf(el);
-    const bool own_in_chunk = own_row >= c.row_lo && own_row <= c.row_hi;
-    const int own_col = own_in_chunk ? colOf(own_row, az) : -1;
-    if (own_in_chunk) scanCell(c.row_offset[own_row - c.row_lo] + own_col);
-    // One row of cells at elevation gap d_el: skipped whole when that alone reaches the
-    // threshold, else its cells within az_span in ascending column order, each when its bound is
-    // below the (shrinking) threshold.
-    const auto scanRow = [&](int row, float d_el, bool is_own_row) {
-      // Every cell of the row has at least this bound: all would be skipped below (best_pre
-      // only grows), so the row is skipped at once with the same outcome.
-      const float d_el2 = std::max(0.f, d_el) * std::max(0.f, d_el);
-      if (d_el2 >= 2.f * (1.f - best_pre)) return;
-      const int cols = row_cols[row];
-      const float az_span = margin / std::max(row_cos_min[row], 1e-3f);
-      const float col_width = row_col_width_rad[row];
-      int col_a = floorToInt((az - az_span + kPi) / col_width);
-      int col_b = floorToInt((az + az_span + kPi) / col_width);
-      const bool whole_row = col_b - col_a + 1 >= cols;
-      if (whole_row) {
-        col_a = 0;
-        col_b = cols - 1;
-      }
-      const std::int32_t row_base = c.row_offset[row - c.row_lo];
-      for (int col_unwrapped = col_a; col_unwrapped <= col_b; ++col_unwrapped) {
-        const int col = col_unwrapped < 0
-                            ? col_unwrapped + cols
-                            : (col_unwrapped >= cols ? col_unwrapped - cols : col_unwrapped);
-        if (is_own_row && col == own_col) continue;
-        // Lower bound of the angle to any ray of this cell; skip when no better than the best.
-        // The azimuth gap as max(0, lo - az, az - hi): the same value as the two-sided
-        // conditional, without its unpredictable branch.
-        float d_az = 0.f;
-        if (!whole_row) {
-          const float lo = static_cast<float>(col_unwrapped) * col_width - kPi;
-          d_az = std::max(0.f, std::max(lo - az, az - (lo + col_width)));
-          d_az *= row_cos_min[row];
-        }
-        const float bound2 = d_el2 + d_az * d_az;
-        if (bound2 >= 2.f * (1.f - best_pre)) continue;
-        scanCell(row_base + col);
-      }
-    };
-    // Rows in ascending order: below the point's own row (gap to their top edge), the own row
-    // (no gap), above it (gap to their bottom edge).
-    const int last_below = std::min(row_last, own_row - 1);
-    for (int row = row_first; row <= last_below; ++row) {
-      scanRow(row, el - (row_bottom_rad[row] + bin), false);
-    }
-    if (own_row >= row_first && own_row <= row_last) scanRow(own_row, 0.f, true);
-    for (int row = std::max(row_first, own_row + 1); row <= row_last; ++row) {
-      scanRow(row, row_bottom_rad[row] - el, false);
-    }
-    if (best_k < 0) return;
-    const std::int32_t j = c.items[best_k];
-    const Eigen::Vector3f w = q - sweep.origins[j];
-    const float cos_angle = ray_dirs_[j].dot(w) / w.norm();
-    if (cos_angle > best_cos_[m]) {
-      best_cos_[m] = cos_angle;
-      best_reading_[m] = j;
-      touched_first = std::min(touched_first, m);
-      touched_last = std::max(touched_last, m);
-    }
+    // The point's scratch entries are read when its batch is answered: fetched meanwhile (map
+    // points of a tree leaf are scattered over the map's arrays).
+    __builtin_prefetch(&best_cos_[m], 1);
+    __builtin_prefetch(&best_reading_[m], 1);
+    batch_m[batch_n] = m;
+    batch_q[batch_n] = q;
+    batch_dir[batch_n] = v * inv_r;
+    batch_chord2[batch_n] = DirectionGrid::chord2OfMargin(margin);
+    if (++batch_n == kGroup) flush();
   };
   for (const Chunk& c : chunks) {
+    grid.build(c, bin);
     // A map point farther than every reading (plus the tolerances) can only be occluded.
     const float cutoff = c.max_range_m * (1.f + eps_a) + eps_d + c.origin_spread_m;
     const float cutoff2 = std::min(range2, cutoff * cutoff);
     if (!use_tree) {
       for (const std::int32_t m : candidates_) searchChunk(c, cutoff2, m, pos[m]);
+      flush();
       continue;
     }
     // The map's k-d tree: subtrees whose bounding ball no ray of the chunk can reach are skipped.
@@ -432,11 +762,13 @@ DynamicUpdateStats DynamicProbabilityUpdater::updateImpl(const Sweep& sweep, Poi
       if (end - begin > kWalkNodePoints) return true;
       for (std::int32_t k = begin; k < end; ++k)
         searchChunk(c, cutoff2, tree.originalIndex(k), tree.leafPoint(k));
+      flush();
       return false;
     });
     // Points added since the last tree build.
     for (std::size_t m = tree.size(); m < n_map; ++m)
       searchChunk(c, cutoff2, static_cast<std::int32_t>(m), pos[m]);
+    flush();
   }
   auto& p_dyn = map->pDynamicMutable();
   auto& observations = map->observationsMutable();
@@ -450,8 +782,10 @@ DynamicUpdateStats DynamicProbabilityUpdater::updateImpl(const Sweep& sweep, Poi
     const Eigen::Vector3f& o = sweep.origins[j];
     const Eigen::Vector3f read_rel = sweep.points[j] - o;
     const Eigen::Vector3f map_rel = pos[m] - o;
+    const float read_range = read_range_m[j];  // = read_rel.norm(), computed once per reading
+    const float map_range = map_rel.norm();
     // Most matched points of a sweep lie behind its readings: decided before the angle is needed.
-    if (occludedByReading(p_, read_rel.norm(), map_rel.norm())) {
+    if (occludedByReading(p_, read_range, map_range)) {
       ++stats.occluded;
       continue;
     }
@@ -459,8 +793,8 @@ DynamicUpdateStats DynamicProbabilityUpdater::updateImpl(const Sweep& sweep, Poi
     bool updated = false;
     bool confirmed = false;
     const float before = p_dyn[m];
-    p_dyn[m] = updatedDynamicProbability(p_, before, read_rel, map_rel, angle, normals[m], &updated,
-                                         &confirmed);
+    p_dyn[m] = ruleWithRanges(p_, before, read_range, map_range, (read_rel - map_rel).norm(),
+                              map_rel, angle, normals[m], &updated, &confirmed);
     if (!updated) {
       ++stats.occluded;
       continue;

@@ -11,11 +11,15 @@
 //
 // Unlike the reference, which sees the whole sweep from one sensor pose, each reading point uses
 // its own sensor origin: the boat moves during a 2 s sweep. Points whose origins lie within
-// origin_chunk_m share one angular search grid (about their mean origin, widened by the parallax
-// of the origin spread); within a chunk the nearest ray is chosen by its direction about the mean
-// origin, then its angle, ranges and weights are computed from the reading's own origin, and the
+// origin_chunk_m share one search grid (about their mean origin, widened by the parallax of the
+// origin spread: margin = max_angle + spread / range); within a chunk the nearest ray is the one
+// of smallest angle about the mean origin below that margin, found exactly (unit directions in a
+// 3D grid of cubes, squared chords from coordinate differences, box distances as true lower
+// bounds; the lowest ray index wins an exact tie, so the answer never depends on visiting
+// order), then its angle, ranges and weights are computed from the reading's own origin, and the
 // best of all chunks is kept. Map points farther than every reading of a chunk (plus eps_d and
-// d_max) are skipped: they can only be occluded.
+// d_max) are skipped: they can only be occluded. Neighbouring map points (the k-d tree's leaf
+// order) are searched 16 at a time against the rays gathered once about their mean direction.
 #pragma once
 
 #include "asv_map_maintenance/params.h"
