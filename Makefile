@@ -1,5 +1,6 @@
 # Entry points of the ASV stack on a fresh Debian 12 machine (run as root or with sudo):
 #   make demo   install what is missing, build, run the main job on the default mission -> results/
+#   make check  the whole suite as CI runs it: make test, then the unit tests under ASan + UBSan
 #   make test   install what is missing, build, lint, run every test (non-zero exit on any failure)
 #   make bench  build and print the benchmark figures
 #   make sanitize / make fuzz  unit tests under ASan+UBSan / libFuzzer targets (fuzz/)
@@ -21,7 +22,7 @@ CATKIN_ARGS := --source $(ROOT) --build $(BUILD) -DCATKIN_DEVEL_PREFIX=$(DEVEL) 
 # setup.bash reads unset variables, so -u is off while it runs.
 WITH_ENV := set +u && source $(DEVEL)/setup.bash &&
 
-.PHONY: all deps build lint test demo bench soak sanitize fuzz format clean
+.PHONY: all deps build lint test check demo bench soak sanitize fuzz format clean
 
 all: build
 
@@ -39,6 +40,9 @@ lint: deps
 test: build lint
 	cmake --build $(BUILD) --target tests -- -j$(JOBS)
 	cd $(BUILD) && $(WITH_ENV) ctest --output-on-failure --timeout 1500
+
+# The whole suite (what .ci/run calls): every test, then the unit tests again under the sanitizers.
+check: test sanitize
 
 demo: build
 	$(WITH_ENV) $(ROOT)/tools/run_demo.sh $(RESULTS)
