@@ -41,6 +41,8 @@ cf:
   compensate_model_acceleration: true  # remove the model-predicted thrust/damping acceleration from the accelerometer (default true)
   max_accel_deviation_mps2: 3.0     # [m/s^2] gravity term skipped when | |g_meas| - g | exceeds this (default 3.0)
   max_correction_interval_s: 0.5    # [s] cap on the hold time of one correction (default 0.5)
+  accel_bias_time_constant_s: 30.0  # [s] horizontal accelerometer bias learnt from the hull floating level on average (restoring G_phi, G_theta); 0 = off, the paper's filter (default 30)
+  max_accel_bias_mps2: 0.5          # [m/s^2] clamp of the learnt bias per axis (default 0.5)
   reported_attitude_std_rad: 0.02   # [rad] attitude accuracy written into the odometry (default 0.02)
   reported_angular_rate_std_radps: 0.02  # [rad/s] rate accuracy written into the odometry (default 0.02)
 initial:

@@ -29,6 +29,7 @@ void MbcfFilter::initialize(double stamp, const Eigen::Quaterniond& attitude,
   last_imu_stamp_ = stamp;
   attitude_ = attitude.normalized();
   gyro_bias_ = gyro_bias;
+  accel_bias_.setZero();
   y_ = y;
   covariance_ = p;
   initialized_ = true;
@@ -150,12 +151,21 @@ void MbcfFilter::processImu(const ImuSample& imu) {
           ? modelAcceleration(y_, attitude_.toRotationMatrix(), thrust_.at(imu.stamp).head<3>(),
                               params_.model)
           : Vector3d::Zero();
-  const Vector3d gravity_frd = model_accel - imu.specific_force_frd;  // = R^T (0, 0, g)
+  // = R^T (0, 0, g) once the bias is right
+  const Vector3d gravity_frd = model_accel - (imu.specific_force_frd - accel_bias_);
+  const double hold = std::min(std::max(dt, 0.0), params_.max_correction_interval_s);
   if (std::abs(gravity_frd.norm() - params_.gravity_mps2) <= params_.max_accel_deviation_mps2) {
     const Vector3d v_hat = attitude_.conjugate() * Vector3d::UnitZ();
     omega_c = correction(gravity_frd.normalized(), v_hat, params_.k_accel);
+    if (params_.accel_bias_time_constant_s > 0.0) {
+      // Level on average: what remains of the horizontal gravity components over tau is bias.
+      const double gain = std::min(hold / params_.accel_bias_time_constant_s, 1.0);
+      const double limit = params_.max_accel_bias_mps2;
+      for (int axis = 0; axis < 2; ++axis)
+        accel_bias_(axis) =
+            std::max(-limit, std::min(limit, accel_bias_(axis) - gain * gravity_frd(axis)));
+    }
   }
-  const double hold = std::min(std::max(dt, 0.0), params_.max_correction_interval_s);
   if (dt > params_.max_correction_interval_s) {
     // An IMU gap: the boat kept turning, so the whole gap is integrated with the mean of the
     // rates at both ends (a steady turn comes out right); only the correction stays capped.

@@ -137,6 +137,8 @@ MbcfParams loadMbcfParams(asv_common::StrictConfig& c) {
   p.compensate_model_acceleration = c.getBool("cf.compensate_model_acceleration");
   p.max_accel_deviation_mps2 = c.getDouble("cf.max_accel_deviation_mps2", 0.0, 100.0);
   p.max_correction_interval_s = c.getDouble("cf.max_correction_interval_s", 1e-3, 10.0);
+  p.accel_bias_time_constant_s = c.getDouble("cf.accel_bias_time_constant_s", 0.0, 1e5);
+  p.max_accel_bias_mps2 = c.getDouble("cf.max_accel_bias_mps2", 0.0, 5.0);
   p.reported_attitude_std_rad = c.getDouble("cf.reported_attitude_std_rad", 1e-5, M_PI);
   p.reported_angular_rate_std_radps = c.getDouble("cf.reported_angular_rate_std_radps", 1e-6, 10.0);
   p.initial_position_std_m = c.getDouble("initial.position_std_m", 1e-3, 1e4);

@@ -162,6 +162,37 @@ TEST(MbcfFilter, ThrustCompensationImprovesTiltUnderAcceleration) {
   EXPECT_LT(with.tilt_rms, without.tilt_rms);
 }
 
+// A 0.15 m/s^2 lateral accelerometer bias looks to the CF exactly like a 0.9 deg roll (both are
+// fixed in the body). The restoring moments hold the hull level on average, which lets the filter
+// learn the bias; without that (the paper's CF) the tilt keeps the bias as a constant error.
+TEST(MbcfFilter, LearnsAHorizontalAccelerometerBiasFromTheLevelHull) {
+  SensorSimulator sim;
+  sim.accel_bias = Eigen::Vector3d(-0.08, 0.15, 0.02);  // [m/s^2] FRD
+  const Scenario sc = test::fossenScenario(300.0, &sim);
+  MbcfParams params;
+  params.frontend.gps_lever_arm_frd = sim.lever_frd;
+  MbcfFilter learning(params);
+  const RunStats with =
+      test::run(&learning, sc, 150.0, [](const MbcfFilter& f) { return f.covariance(); });
+  MbcfParams paper = params;
+  paper.accel_bias_time_constant_s = 0.0;
+  MbcfFilter fixed(paper);
+  const RunStats without =
+      test::run(&fixed, sc, 150.0, [](const MbcfFilter& f) { return f.covariance(); });
+  const Eigen::Vector3d learnt = learning.accelBias();
+  std::printf(
+      "[mbcf] tilt RMS after 150 s: bias learnt %.3f deg, paper CF %.3f deg; learnt bias (%.3f, "
+      "%.3f, %.3f) m/s^2, true (%.3f, %.3f)\n",
+      with.tilt_rms / kDeg, without.tilt_rms / kDeg, learnt.x(), learnt.y(), learnt.z(),
+      sim.accel_bias.x(), sim.accel_bias.y());
+  // 0.17 m/s^2 horizontal is atan(0.17 / 9.81) = 1.0 deg of tilt.
+  EXPECT_GT(without.tilt_rms, 0.8 * kDeg);
+  EXPECT_LT(with.tilt_rms, 0.4 * kDeg);
+  EXPECT_LT((learnt.head<2>() - sim.accel_bias.head<2>()).norm(), 0.03);
+  EXPECT_EQ(learnt.z(), 0.0);  // z does not tilt the gravity direction: not learnt
+  EXPECT_EQ(fixed.accelBias().norm(), 0.0);
+}
+
 TEST(AllFilters, CovarianceStaysSymmetricPositiveDefiniteOverTenMinutes) {
   // 60000 noisy IMU steps (plus 6000 compass, 3000 GPS and 6000 thrust updates) per filter.
   SensorSimulator sim_turn, sim_model;

@@ -157,22 +157,13 @@ const ae::Summary& summary(const ae::EvaluationReport& r, const std::string& met
   return r.summaries.at(metric).at(series);
 }
 
-/// A criterion of the issue. Asserted ones fail the test; the ones that do not hold with the
-/// shipped default configurations on every seed (measured, see the package README / report) are
-/// kept at their original limits and only printed as "NOT MET" for the lead to decide on.
-void criterion(bool asserted, bool holds, int seed, const std::string& what, double value,
-               double limit) {
+/// A criterion of the issue: printed as "NOT MET" with its figures when it fails, and asserted.
+void criterion(bool holds, int seed, const std::string& what, double value, double limit) {
   if (!holds)
-    std::printf("NOT MET (seed %d%s): %s: %.5f vs limit %.5f\n", seed,
-                asserted ? "" : ", reported only", what.c_str(), value, limit);
-  if (asserted) {
-    EXPECT_TRUE(holds) << "seed " << seed << ": " << what << " = " << value << " (limit " << limit
-                       << ")";
-  }
+    std::printf("NOT MET (seed %d): %s: %.7f vs limit %.7f\n", seed, what.c_str(), value, limit);
+  EXPECT_TRUE(holds) << "seed " << seed << ": " << what << " = " << value << " (limit " << limit
+                     << ")";
 }
-
-constexpr bool kAsserted = true;
-constexpr bool kReportedOnly = false;
 
 TEST(RegressionSim, WindyScenarioMeetsPaperFigures) {
   const std::string scenario = windyScenarioWithoutLaser();
@@ -188,8 +179,8 @@ TEST(RegressionSim, WindyScenarioMeetsPaperFigures) {
     for (const std::string f : {"ic", "mb3d", "mbcf"}) {
       std::printf(
           "[seed %d] %-4s: median e_pos %.3f m, median e_vel %.3f m/s (%.1f%% below GPS), "
-          "rms roll %.3f deg, rms pitch %.3f deg, rms yaw %.3f deg, median d_att %.5f rad "
-          "(%.5f rad on a 0.05 s grid), GPS gate rejections %llu\n",
+          "rms roll %.3f deg, rms pitch %.3f deg, rms yaw %.3f deg, median d_att %.7f rad "
+          "(%.7f rad on a 0.05 s grid), GPS gate rejections %llu\n",
           seed, f.c_str(), summary(r, "e_pos", f).median, summary(r, "e_vel", f).median,
           100.0 * r.improvementOverGps("e_vel", f), kRadToDeg * summary(r, "e_roll", f).rms,
           kRadToDeg * summary(r, "e_pitch", f).rms, kRadToDeg * summary(r, "e_yaw", f).rms,
@@ -198,28 +189,27 @@ TEST(RegressionSim, WindyScenarioMeetsPaperFigures) {
     }
     // Eq. 6: velocity improvement over the GPS-differentiated velocity.
     for (const std::string f : {"mb3d", "mbcf"})
-      criterion(kAsserted, r.improvementOverGps("e_vel", f) >= 0.70, seed,
-                f + " e_vel improvement over GPS", r.improvementOverGps("e_vel", f), 0.70);
-    criterion(kAsserted, r.improvementOverGps("e_vel", "ic") >= 0.50, seed,
-              "ic e_vel improvement over GPS", r.improvementOverGps("e_vel", "ic"), 0.50);
+      criterion(r.improvementOverGps("e_vel", f) >= 0.70, seed, f + " e_vel improvement over GPS",
+                r.improvementOverGps("e_vel", f), 0.70);
+    criterion(r.improvementOverGps("e_vel", "ic") >= 0.50, seed, "ic e_vel improvement over GPS",
+              r.improvementOverGps("e_vel", "ic"), 0.50);
     // Eq. 5: no filter worse than the raw GPS.
     for (const std::string f : {"ic", "mb3d", "mbcf"}) {
-      criterion(kAsserted, summary(r, "e_pos", f).median <= gps_pos, seed, f + " median e_pos [m]",
+      criterion(summary(r, "e_pos", f).median <= gps_pos, seed, f + " median e_pos [m]",
                 summary(r, "e_pos", f).median, gps_pos);
-      criterion(kAsserted, kRadToDeg * summary(r, "e_yaw", f).rms <= 2.0, seed,
-                f + " rms heading [deg]", kRadToDeg * summary(r, "e_yaw", f).rms, 2.0);
+      criterion(kRadToDeg * summary(r, "e_yaw", f).rms <= 2.0, seed, f + " rms heading [deg]",
+                kRadToDeg * summary(r, "e_yaw", f).rms, 2.0);
     }
     for (const char* axis : {"e_roll", "e_pitch"}) {
-      criterion(kReportedOnly, kRadToDeg * summary(r, axis, "mbcf").rms <= 0.5, seed,
+      criterion(kRadToDeg * summary(r, axis, "mbcf").rms <= 0.5, seed,
                 std::string("mbcf rms ") + axis + " [deg]",
                 kRadToDeg * summary(r, axis, "mbcf").rms, 0.5);
-      criterion(kAsserted, kRadToDeg * summary(r, axis, "ic").rms <= 0.75, seed,
+      criterion(kRadToDeg * summary(r, axis, "ic").rms <= 0.75, seed,
                 std::string("ic rms ") + axis + " [deg]", kRadToDeg * summary(r, axis, "ic").rms,
                 0.75);
     }
     // Eq. 9: the complementary filter's attitude is smoother than MB3D's.
-    criterion(kReportedOnly,
-              summary(r, "d_att", "mbcf").median < summary(r, "d_att", "mb3d").median, seed,
+    criterion(summary(r, "d_att", "mbcf").median < summary(r, "d_att", "mb3d").median, seed,
               "mbcf median d_att [rad] below mb3d's", summary(r, "d_att", "mbcf").median,
               summary(r, "d_att", "mb3d").median);
   }

@@ -17,6 +17,13 @@
 // b_e the environmental force (wind, current, wave drift) as a random walk (EnvironmentForceParams;
 // zero and frozen when disabled).
 // GPS (with lever arm) updates it. Yaw rate comes from the gyro through the CF.
+//
+// Beyond the paper: a horizontal accelerometer bias b_a is indistinguishable from a tilt for
+// the CF (and for GPS: both are fixed in the body), so a 0.1 m/s^2 bias would sit in roll as a
+// constant 0.6 deg. The model's restoring moments (G_phi, G_theta of Eq. 1) hold the hull level
+// on average, so the slow mean of the measured horizontal gravity direction is the bias:
+//   b_a_dot(x,y) = -(g_meas(x,y)) / tau,  g_meas = a_model - (f_meas - b_a),
+// with tau (cf.accel_bias_time_constant_s) long against the rocking (seconds), 0 = off.
 #pragma once
 
 #include "asv_estimation/boat_model.h"
@@ -49,6 +56,7 @@ class MbcfFilter : public Estimator {
                   const Eigen::Vector3d& gyro_bias, const StateVector& y, const Covariance& p);
   const Eigen::Quaterniond& attitude() const { return attitude_; }
   const Eigen::Vector3d& gyroBias() const { return gyro_bias_; }
+  const Eigen::Vector3d& accelBias() const { return accel_bias_; }  // [m/s^2] FRD, z stays 0
   const StateVector& y() const { return y_; }
   const Covariance& covariance() const { return covariance_; }
   void predictTo(double stamp);
@@ -92,7 +100,8 @@ class MbcfFilter : public Estimator {
   double time_ = 0.0;
   Eigen::Quaterniond attitude_ = Eigen::Quaterniond::Identity();
   Eigen::Vector3d gyro_bias_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d omega_ = Eigen::Vector3d::Zero();  // bias-corrected rate [rad/s]
+  Eigen::Vector3d accel_bias_ = Eigen::Vector3d::Zero();  // [m/s^2] FRD
+  Eigen::Vector3d omega_ = Eigen::Vector3d::Zero();       // bias-corrected rate [rad/s]
   StateVector y_ = StateVector::Zero();
   Covariance covariance_ = Covariance::Identity();
   double last_imu_stamp_ = 0.0;

@@ -108,7 +108,11 @@ struct MbcfParams {
   bool compensate_model_acceleration = true;  // remove the model's acceleration from the accel
   double max_accel_deviation_mps2 = 3.0;      // [m/s^2] gravity term skipped beyond this residual
   double max_correction_interval_s = 0.5;     // [s] cap of the hold time of one correction
-  double reported_attitude_std_rad = 0.02;    // [rad] attitude accuracy put in the odometry
+  // Horizontal accelerometer bias learnt from the hull's hydrostatic equilibrium (the boat floats
+  // level on average): time constant of that average [s], 0 = off (the paper's filter).
+  double accel_bias_time_constant_s = 30.0;
+  double max_accel_bias_mps2 = 0.5;         // [m/s^2] the learnt bias is clamped to this per axis
+  double reported_attitude_std_rad = 0.02;  // [rad] attitude accuracy put in the odometry
   double reported_angular_rate_std_radps = 0.02;  // [rad/s] rate accuracy put in the odometry
   double initial_position_std_m = 2.0;
   double initial_velocity_std_mps = 0.5;
