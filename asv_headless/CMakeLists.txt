@@ -24,6 +24,13 @@ if(CATKIN_ENABLE_TESTING)
     PROCESS_BAG_EXECUTABLE="$<TARGET_FILE:process_bag>")
   add_dependencies(test_process_bag process_bag)
 
+  # Issue 5: the paper's pole experiment on the simulated drift, estimators through process_bag.
+  catkin_add_gtest(test_pole_experiment test/test_pole_experiment.cpp)
+  target_link_libraries(test_pole_experiment ${catkin_LIBRARIES} ${GTEST_MAIN_LIBRARIES})
+  target_compile_definitions(test_pole_experiment PRIVATE
+    PROCESS_BAG_EXECUTABLE="$<TARGET_FILE:process_bag>")
+  add_dependencies(test_pole_experiment process_bag)
+
   # Issue 6: the map built with registration against the one from the estimator's poses alone, on
   # a short simulated windy pass along the boathouse (truth: asv_simulation's ShoreScene, linked in
   # this test only).

@@ -58,6 +58,7 @@ rosrun asv_headless process_bag --input "$pole/mission.bag" --output "$pole" --q
 est="$pole/output.bag"
 rosrun asv_laser_assembler pole_experiment --bag "$pole/mission.bag" \
   --config "$(rospack find asv_laser_assembler)/config/assembler.yaml" --min-intensity 7746 \
+  --prism-topic /ground_truth/prism \
   --source "baseline_2d=odom:/mbcf/odometry@$est:flat" --source "ic=odom:/ic/odometry@$est" \
   --source "mb3d=odom:/mb3d/odometry@$est" --source "mbcf=odom:/mbcf/odometry@$est" \
   --source ground_truth=odom:/ground_truth/odometry --out-dir "$pole" --plot > "$pole/pole_log.txt"

@@ -1,11 +1,13 @@
 #include "bag_input.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <sstream>
 
 #include <asv_msgs/EncoderAngle.h>
+#include <geometry_msgs/PointStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
@@ -77,9 +79,63 @@ std::string summarise(const AssemblerCounters& c) {
 
 namespace {
 
-void addPose(LaserAssembler* core, const PoseSource& source, double t, const Eigen::Vector3d& p,
-             const Eigen::Quaterniond& q) {
-  core->addPoseSample(t, p, source.ignore_roll_pitch ? yawOnly(q) : q);
+struct PoseSample {
+  double t;
+  Eigen::Vector3d p;
+  Eigen::Quaterniond q;
+};
+using PoseSamples = std::vector<PoseSample, Eigen::aligned_allocator<PoseSample>>;
+
+struct PrismFix {
+  double t;
+  Eigen::Vector3d p;
+};
+
+std::vector<PrismFix> readPrismTrack(rosbag::Bag* bag, const BagAssemblyOptions& options) {
+  std::vector<PrismFix> track;
+  for (const rosbag::MessageInstance& m :
+       rosbag::View(*bag, rosbag::TopicQuery(options.prism_topic))) {
+    const geometry_msgs::PointStampedConstPtr point = m.instantiate<geometry_msgs::PointStamped>();
+    if (!point)
+      throw BagInputError(options.prism_topic + " is " + m.getDataType() +
+                          ", not geometry_msgs/PointStamped");
+    if (point->header.frame_id != options.node_options.fixed_frame)
+      throw BagInputError(options.prism_topic + ": prism in " + point->header.frame_id +
+                          ", configuration expects " + options.node_options.fixed_frame);
+    const PrismFix fix{point->header.stamp.toSec(),
+                       Eigen::Vector3d(point->point.x, point->point.y, point->point.z)};
+    if (!std::isfinite(fix.t) || !fix.p.allFinite()) continue;  // a bad fix leaves a gap
+    track.push_back(fix);
+  }
+  if (track.empty())
+    throw BagInputError(options.bag_path + ": no messages on " + options.prism_topic);
+  std::stable_sort(track.begin(), track.end(),
+                   [](const PrismFix& a, const PrismFix& b) { return a.t < b.t; });
+  return track;
+}
+
+/// Replaces the position of every sample by the prism track's (see BagAssemblyOptions);
+/// samples without a prism fix within max_gap_s on both sides are dropped.
+PoseSamples withPrismPosition(const PoseSamples& samples, const std::vector<PrismFix>& track,
+                              const Eigen::Vector3d& lever_base, double max_gap_s) {
+  PoseSamples out;
+  out.reserve(samples.size());
+  for (const PoseSample& s : samples) {
+    const auto after = std::lower_bound(track.begin(), track.end(), s.t,
+                                        [](const PrismFix& f, double t) { return f.t < t; });
+    if (after == track.end() || after == track.begin()) {
+      if (after != track.end() && after->t == s.t) {
+        out.push_back({s.t, after->p - s.q * lever_base, s.q});
+      }
+      continue;
+    }
+    const PrismFix& a = *(after - 1);
+    const PrismFix& b = *after;
+    if (s.t - a.t > max_gap_s || b.t - s.t > max_gap_s) continue;
+    const double w = b.t > a.t ? (s.t - a.t) / (b.t - a.t) : 0.0;
+    out.push_back({s.t, (1.0 - w) * a.p + w * b.p - s.q * lever_base, s.q});
+  }
+  return out;
 }
 
 void loadTf(rosbag::Bag* bag, tf2::BufferCore* buffer, bool static_only) {
@@ -119,7 +175,7 @@ AssemblerCounters assembleBag(const BagAssemblyOptions& options,
   // TF: the whole bag fits in the cache (headless runs follow message stamps, not the wall clock).
   std::unique_ptr<tf2::BufferCore> tf;
   const bool need_dynamic_tf = source.kind == PoseSource::Kind::kTf;
-  if (need_dynamic_tf || frames.mount_from_tf) {
+  if (need_dynamic_tf || frames.mount_from_tf || !options.prism_topic.empty()) {
     rosbag::View all(bag);
     const double span = (all.getEndTime() - all.getBeginTime()).toSec() + 10.0;
     tf = std::make_unique<tf2::BufferCore>(ros::Duration(span));
@@ -151,6 +207,7 @@ AssemblerCounters assembleBag(const BagAssemblyOptions& options,
   }
 
   // Pose stream.
+  PoseSamples samples;
   switch (source.kind) {
     case PoseSource::Kind::kOdometryTopic: {
       rosbag::Bag odometry_bag;
@@ -178,10 +235,10 @@ AssemblerCounters assembleBag(const BagAssemblyOptions& options,
                               " in " + frames.fixed_frame);
         }
         const geometry_msgs::Pose& p = o->pose.pose;
-        addPose(
-            &core, source, o->header.stamp.toSec(),
-            Eigen::Vector3d(p.position.x, p.position.y, p.position.z),
-            Eigen::Quaterniond(p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z));
+        samples.push_back({o->header.stamp.toSec(),
+                           Eigen::Vector3d(p.position.x, p.position.y, p.position.z),
+                           Eigen::Quaterniond(p.orientation.w, p.orientation.x, p.orientation.y,
+                                              p.orientation.z)});
       }
       break;
     }
@@ -193,7 +250,7 @@ AssemblerCounters assembleBag(const BagAssemblyOptions& options,
         throw BagInputError(e.what());
       }
       for (const TrajectorySample& s : trajectory)
-        addPose(&core, source, s.time, s.position, s.orientation);
+        samples.push_back({s.time, s.position, s.orientation});
       break;
     }
     case PoseSource::Kind::kTf: {
@@ -204,7 +261,7 @@ AssemblerCounters assembleBag(const BagAssemblyOptions& options,
           const geometry_msgs::TransformStamped t =
               tf->lookupTransform(frames.fixed_frame, frames.base_frame, ros::Time(k * period));
           const Eigen::Isometry3d pose = toIsometry(t.transform);
-          addPose(&core, source, k * period, pose.translation(), Eigen::Quaterniond(pose.linear()));
+          samples.push_back({k * period, pose.translation(), Eigen::Quaterniond(pose.linear())});
         } catch (const tf2::TransformException&) {
           // No TF there: the core counts those beams as without pose.
         }
@@ -212,6 +269,24 @@ AssemblerCounters assembleBag(const BagAssemblyOptions& options,
       break;
     }
   }
+
+  // The 2D baseline knows no roll and pitch, for the prism's lever arm neither.
+  if (source.ignore_roll_pitch)
+    for (PoseSample& s : samples) s.q = yawOnly(s.q);
+  if (!options.prism_topic.empty()) {
+    Eigen::Vector3d lever_base;
+    try {
+      const geometry_msgs::TransformStamped t =
+          tf->lookupTransform(frames.base_frame, options.prism_frame, ros::Time(0));
+      lever_base = toIsometry(t.transform).translation();
+    } catch (const tf2::TransformException& e) {
+      throw BagInputError(options.bag_path + ": no TF " + frames.base_frame + " -> " +
+                          options.prism_frame + " for the prism lever arm (" + e.what() + ")");
+    }
+    samples = withPrismPosition(samples, readPrismTrack(&bag, options), lever_base,
+                                options.max_prism_gap_s);
+  }
+  for (const PoseSample& s : samples) core.addPoseSample(s.t, s.p, s.q);
 
   for (const rosbag::MessageInstance& m : scans_view) {
     const sensor_msgs::LaserScanConstPtr scan = m.instantiate<sensor_msgs::LaserScan>();

@@ -40,6 +40,15 @@ struct BagAssemblyOptions {
   PoseSource pose_source;
   AssemblerConfig config;
   NodeOptions node_options;  ///< frames, mount_from_tf, tf_sample_period
+  /// The paper's pole experiment tracks the boat with a theodolite "to eliminate distortion
+  /// caused by linear motion": when set, every pose keeps the source's attitude R but takes its
+  /// position from this geometry_msgs/PointStamped track of the prism in the fixed frame, as
+  /// prism - R * lever (lever = base -> prism_frame from /tf_static), interpolated linearly.
+  /// Poses further than max_prism_gap_s from a prism fix are dropped (beams then count as
+  /// without pose). Empty = the source's own position.
+  std::string prism_topic;
+  std::string prism_frame = "prism";
+  double max_prism_gap_s = 0.5;  ///< [s]
 };
 
 /// Assembles every scan of the bag; `on_sweep` receives each sweep (the last one flushed at the

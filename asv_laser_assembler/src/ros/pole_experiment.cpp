@@ -5,6 +5,7 @@
 //                   --source baseline_2d=odom:/mbcf/odometry:flat --source mbcf=odom:/mbcf/odometry
 //                   --source ground_truth=odom:/ground_truth/odometry [--source ic=tum:ic.tum]
 //                   [--region xmin,ymin,zmin,xmax,ymax,zmax] [--min-points 10] --out-dir DIR
+//                   [--prism-topic /ground_truth/prism [--prism-frame prism]]
 //                   [--plot] [--baseline NAME [--max-rms-ratio 0.3333]
 //                   [--max-median-inclination-deg 1.0] [--min-sweeps 40]]
 // Writes DIR/pole_sweeps.csv, DIR/pole_summary.csv and with --plot DIR/pole_boxplots.png.
@@ -12,6 +13,8 @@
 // max-rms-ratio times the baseline's, median inclination at most the limit, enough sweeps);
 // the verdict is printed and a failed check exits with status 3.
 // odom:<topic>@<bag> reads the odometry from a second bag (e.g. an estimator run over in.bag).
+// --prism-topic: as in the paper, the boat's position comes from the theodolite's prism track
+// (geometry_msgs/PointStamped) for every source, which then contributes its attitude only.
 #include <unistd.h>
 
 #include <cmath>
@@ -75,6 +78,8 @@ int main(int argc, char** argv) {
     loadConfig(args.require("--config"), &base);
     base.scan_topic = args.get("--scan-topic", base.scan_topic);
     base.encoder_topic = args.get("--encoder-topic", base.encoder_topic);
+    base.prism_topic = args.get("--prism-topic", "");
+    base.prism_frame = args.get("--prism-frame", base.prism_frame);
     PoleExtraction extraction;
     extraction.min_intensity =
         static_cast<float>(parseNumber("--min-intensity", args.require("--min-intensity")));
@@ -109,8 +114,11 @@ int main(int argc, char** argv) {
         record.result = analysePole(sweep, extraction);
         records.push_back(record);
       });
-      std::printf("%s (%s): %zu sweeps; %s\n", name.c_str(), options.pose_source.describe().c_str(),
-                  index, summarise(counters).c_str());
+      const std::string position =
+          options.prism_topic.empty() ? "" : ", position from the prism " + options.prism_topic;
+      std::printf("%s (%s%s): %zu sweeps; %s\n", name.c_str(),
+                  options.pose_source.describe().c_str(), position.c_str(), index,
+                  summarise(counters).c_str());
     }
     writeFileAtomically(out_dir + "/pole_sweeps.csv", poleSweepsCsv(records));
     const std::string summary = poleSummaryCsv(records);
