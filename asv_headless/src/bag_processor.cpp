@@ -245,6 +245,8 @@ ProcessSummary BagProcessor::run() {
       std::string error;
       ae::TrajectorySample prior;
       if (!mm::sweepFromCloud(*cloud, &map_sweep, &error) ||
+          !mm::addNoReturnFromCloud(*la::noReturnToPointCloud2(sweep, laser_frames.fixed_frame),
+                                    &map_sweep, &error) ||
           !pose_source->trajectory.interpolate(map_sweep.stamp_s, 0.5, &prior)) {
         ++sweeps_refused;
         continue;

@@ -29,6 +29,9 @@ scan:
   max_duration: 0.05   # [s] scans whose (n-1) * time_increment exceeds this are rejected (UTM-30LX: 18.8 ms)
   range_min: 0.1       # [m] beams below max(this, scan.range_min of the message) are dropped
   range_max: 30.0      # [m] beams above min(this, scan.range_max of the message) are dropped
+  # REP-117 +Inf beams (no return within range) become free-space rays to range_max (Sweep::no_return,
+  # /laser/sweep_no_return) for map maintenance; -Inf, NaN and finite out-of-range beams never do.
+  no_return_rays: true # (default true)
 
 encoder:
   max_gap: 0.05          # [s] beams between two encoder samples further apart than this are dropped

@@ -78,6 +78,7 @@ AssemblerConfig readAssemblerConfig(asv_common::StrictConfig* cfg) {
   c.range_min = cfg->getDouble("scan.range_min", 0.0, 1000.0);
   c.range_max = cfg->getDouble("scan.range_max", 0.0, 1000.0);
   if (c.range_max <= c.range_min) cfg->addError("scan.range_max", "must exceed scan.range_min");
+  c.no_return_rays = cfg->getBool("scan.no_return_rays");
 
   c.max_encoder_gap = cfg->getDouble("encoder.max_gap", 1e-4, 10.0);
   c.stall_timeout = cfg->getDouble("encoder.stall_timeout", 1e-3, 100.0);

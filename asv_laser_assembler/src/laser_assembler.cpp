@@ -275,7 +275,8 @@ bool LaserAssembler::addScan(const ScanView& scan) {
 
     // --- range
     const float r = scan.ranges[i];
-    if (!std::isfinite(r) || r < range_min || r > range_max) {
+    const bool no_return = config_.no_return_rays && r == std::numeric_limits<float>::infinity();
+    if (!no_return && (!std::isfinite(r) || r < range_min || r > range_max)) {
       ++counters_.beams_out_of_range;
       continue;
     }
@@ -287,9 +288,11 @@ bool LaserAssembler::addScan(const ScanView& scan) {
     const BeamGeometry& g = beam_cache_[i];
     const Eigen::Vector3d direction_base = g.parallel + c * g.perpendicular + s * g.cross;
     const Eigen::Vector3d origin = r_fb * origin_base + position;
-    const Eigen::Vector3d point = origin + static_cast<double>(r) * (r_fb * direction_base);
+    const double range = no_return ? range_max : static_cast<double>(r);
+    const Eigen::Vector3d point = origin + range * (r_fb * direction_base);
 
-    const float intensity = scan.num_intensities != 0 ? scan.intensities[i] : 0.0f;
+    const float intensity =
+        no_return ? 0.0f : (scan.num_intensities != 0 ? scan.intensities[i] : 0.0f);
     if (!std::isfinite(intensity)) {
       ++counters_.beams_bad_intensity;
       continue;
@@ -304,6 +307,12 @@ bool LaserAssembler::addScan(const ScanView& scan) {
     sp.origin_x = static_cast<float>(origin.x());
     sp.origin_y = static_cast<float>(origin.y());
     sp.origin_z = static_cast<float>(origin.z());
+    if (no_return) {
+      ++counters_.beams_out_of_range;
+      ++counters_.beams_no_return;
+      current_.no_return.push_back(sp);
+      continue;
+    }
     current_.points.push_back(sp);
     ++counters_.points_assembled;
   }
@@ -315,6 +324,7 @@ void LaserAssembler::trackNod(double nod_angle, double time) {
     current_started_ = true;
     current_.start_time = time;
     current_.points.clear();
+    current_.no_return.clear();
     direction_ = NodDirection::kUnknown;
     reference_angle_ = nod_angle;
     return;
@@ -363,9 +373,17 @@ void LaserAssembler::closeSweep(std::size_t split_index, double split_time,
   const double shift = split_time - current_.start_time;
   next.points.assign(current_.points.begin() + static_cast<std::ptrdiff_t>(split_index),
                      current_.points.end());
-  for (SweepPoint& p : next.points) {
-    // The extremum point itself can come out a few 1e-8 s negative from float rounding.
-    p.t_offset = static_cast<float>(std::max(0.0, static_cast<double>(p.t_offset) - shift));
+  // The rays without return split at the same time (both vectors are in beam-time order).
+  const auto ray_split = std::find_if(
+      current_.no_return.begin(), current_.no_return.end(),
+      [&](const SweepPoint& p) { return current_.start_time + p.t_offset >= split_time; });
+  next.no_return.assign(ray_split, current_.no_return.end());
+  current_.no_return.erase(ray_split, current_.no_return.end());
+  for (std::vector<SweepPoint>* v : {&next.points, &next.no_return}) {
+    for (SweepPoint& p : *v) {
+      // The extremum point itself can come out a few 1e-8 s negative from float rounding.
+      p.t_offset = static_cast<float>(std::max(0.0, static_cast<double>(p.t_offset) - shift));
+    }
   }
   current_.points.resize(split_index);
   emit(std::move(current_));

@@ -1,6 +1,8 @@
 // Sweeps are cut where the nod reverses: at the extrema of the known sinusoidal nod.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -84,6 +86,78 @@ TEST(SweepSegmentation, NoSplitWithoutReversalAndTooSmallSweepsAreCounted) {
   EXPECT_TRUE(assembler.takeSweeps().empty());
   EXPECT_EQ(assembler.counters().sweeps_rejected_too_few_points, 1u);
   EXPECT_EQ(assembler.counters().sweeps_emitted, 0u);
+}
+
+// REP-117 +Inf beams (no return within range: here the sky above the wall) come out as rays to
+// range_max from the true laser position, along directions in which the scene really has nothing
+// within range, split between sweeps at the same reversal as the points. -Inf (too close) and
+// NaN (invalid) never do, and with scan.no_return_rays off there are none.
+TEST(SweepSegmentation, BeamsWithoutReturnBecomeRaysToRangeMax) {
+  for (const bool keep_rays : {true, false}) {
+    test::Simulator sim;
+    sim.motion.nod_period = 2.0;
+    AssemblerConfig config = sim.calibration;
+    config.no_return_rays = keep_rays;
+    LaserAssembler assembler(config);
+    test::feedStreams(sim, -0.1, 2.7, &assembler);
+    std::size_t infinite_beams = 0, poisoned = 0;
+    for (double t = 0.0; t < 2.6; t += sim.scan_period) {
+      test::SimulatedScan s = sim.scan(t);
+      // Every 7th beam too close, every 11th invalid (both replace whatever the beam saw).
+      for (std::size_t i = 0; i < s.ranges.size(); ++i) {
+        if (i % 7 == 0) s.ranges[i] = -std::numeric_limits<float>::infinity();
+        if (i % 11 == 0) s.ranges[i] = std::numeric_limits<float>::quiet_NaN();
+        poisoned += (i % 7 == 0 || i % 11 == 0) ? 1 : 0;
+        infinite_beams += s.ranges[i] == std::numeric_limits<float>::infinity() ? 1 : 0;
+      }
+      assembler.addScan(s.view(sim.angle_min, sim.angle_increment, sim.time_increment));
+    }
+    assembler.flush();
+    const std::vector<Sweep> sweeps = assembler.takeSweeps();
+    ASSERT_GE(sweeps.size(), 3u);
+    std::size_t rays = 0;
+    double worst_range_error = 0.0, worst_origin_error = 0.0;
+    std::size_t rays_hitting = 0;  // a surface within range along the reconstructed ray
+    for (std::size_t k = 0; k < sweeps.size(); ++k) {
+      const Sweep& sweep = sweeps[k];
+      const double next_start = k + 1 < sweeps.size() ? sweeps[k + 1].start_time : 1e300;
+      for (const SweepPoint& p : sweep.no_return) {
+        ++rays;
+        const double t = sweep.start_time + p.t_offset;
+        EXPECT_GE(p.t_offset, 0.0f);
+        EXPECT_LT(t, next_start + 1e-6);
+        const Eigen::Vector3d end(p.x, p.y, p.z), origin(p.origin_x, p.origin_y, p.origin_z);
+        worst_range_error = std::max(worst_range_error, std::abs((end - origin).norm() - 30.0));
+        worst_origin_error =
+            std::max(worst_origin_error, (origin - sim.laserPose(t).translation()).norm());
+        float intensity = 0.0f;
+        const double hit_m = sim.scene.cast(origin, (end - origin).normalized(), &intensity);
+        rays_hitting += hit_m <= 30.0 ? 1 : 0;
+        EXPECT_EQ(p.intensity, 0.0f);
+      }
+    }
+    std::printf(
+        "rays kept %d: %zu rays from %zu +Inf beams (%zu beams set -Inf/NaN); worst range error "
+        "%.2e m, origin error %.2e m; %zu rays graze a surface within range\n",
+        keep_rays, rays, infinite_beams, poisoned, worst_range_error, worst_origin_error,
+        rays_hitting);
+    const AssemblerCounters& c = assembler.counters();
+    if (!keep_rays) {
+      EXPECT_EQ(rays, 0u);
+      EXPECT_EQ(c.beams_no_return, 0u);
+      continue;
+    }
+    EXPECT_GT(rays, 10000u);             // the upper half of every nod looks at the sky
+    EXPECT_EQ(c.beams_no_return, rays);  // no sweep was dropped here
+    // Only the +Inf beams (minus those without encoder or pose at the very start).
+    EXPECT_LE(rays, infinite_beams);
+    EXPECT_GE(rays, infinite_beams * 95 / 100);
+    EXPECT_LT(worst_range_error, 1e-3);
+    EXPECT_LT(worst_origin_error, 1e-3);
+    // The direction is the beam's: nothing within range, but for rays grazing an edge of the
+    // scene, which the float rounding of a 30 m end point (1e-7 rad) can tip onto it.
+    EXPECT_LE(rays_hitting, rays / 1000);
+  }
 }
 
 }  // namespace

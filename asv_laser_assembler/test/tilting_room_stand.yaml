@@ -17,6 +17,7 @@ scan:
   max_duration: 0.1      # [s] 681 beams x 97.7 us = 66.4 ms per scan
   range_min: 0.02        # [m] URG limits
   range_max: 5.6         # [m]
+  no_return_rays: true   # REP-117 +Inf beams kept as free-space rays (default true)
 encoder:
   max_gap: 0.1           # [s] two samples per scan (first and last beam), scans 0.1 s apart
   stall_timeout: 0.5     # [s] the servo steps every 0.1 s

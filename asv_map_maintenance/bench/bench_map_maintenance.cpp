@@ -32,12 +32,14 @@ std::unique_ptr<PointMap> syntheticMap(std::size_t target_points, const MapMaint
   return map;
 }
 
-// A 30k-point sweep from a boat moving 1 m during the sweep, displaced by a prior error.
-Sweep sweep30k() {
+// A 30k-point sweep from a boat moving 1 m during the sweep, displaced by a prior error; with
+// `rays`, its beams without return (the sky beyond 40 m) as well.
+Sweep sweep30k(bool rays = false) {
   asv_test::ScanPattern pattern;
   pattern.azimuth_step_rad = 0.0105f;
   pattern.elevation_step_rad = 0.0115f;
   pattern.range_noise_m = 0.01f;
+  pattern.keep_misses = rays;
   Sweep s = asv_test::castSweep(asv_test::harbourScene(), {0.f, 0.f, 1.5f}, {1.f, 0.f, 1.5f},
                                 pattern, 100.0);
   s.points.resize(std::min<std::size_t>(s.points.size(), 30000));
@@ -86,6 +88,26 @@ void BM_DynamicUpdate1M(benchmark::State& state) {
       static_cast<double>(map->memoryBytes() + updater.scratchBytes()) / map->size();
 }
 BENCHMARK(BM_DynamicUpdate1M)->Unit(benchmark::kMillisecond);
+
+// The same sweep with its rays without return as readings, as MapMaintainer passes them
+// (dynamic.use_no_return_rays): the cost of the free-space evidence.
+void BM_DynamicUpdate1MWithRaysWithoutReturn(benchmark::State& state) {
+  const MapMaintenanceParams p;
+  const auto map = syntheticMap(1000000, p);
+  const Sweep with_rays = sweep30k(true);
+  const std::size_t rays = with_rays.no_return_ends.size();
+  const Sweep s = withNoReturnReadings(with_rays, p.dynamic.no_return_range_m);
+  DynamicProbabilityUpdater updater(p.dynamic);
+  DynamicUpdateStats st;
+  for (auto _ : state) {
+    st = updater.update(s, map.get());
+    benchmark::DoNotOptimize(map->pDynamic().data());
+  }
+  state.counters["rays"] = static_cast<double>(rays);
+  state.counters["readings"] = static_cast<double>(s.points.size());
+  state.counters["updated"] = static_cast<double>(st.updated);
+}
+BENCHMARK(BM_DynamicUpdate1MWithRaysWithoutReturn)->Unit(benchmark::kMillisecond);
 
 // The same update through the exhaustive reference path (every chunk visits every map point in
 // reach): what update() saves by its voxel index.

@@ -57,6 +57,8 @@ dynamic:                        # Pomerleau et al. ICRA 2014 (ethzasl DynamicMap
   max_dynamic: 0.95             # [-] P(dynamic) latched once it reaches this; default 0.95
   sensor_range_m: 80.0          # [m] map points farther from the sensor are not updated; default 80
   origin_chunk_m: 0.2           # [m] sweep points with origins within this share one angular grid; default 0.2
+  use_no_return_rays: true      # beams without return see map points through; default true
+  no_return_range_m: 20.0       # [m] how far along such a beam that holds; default 20
 
 map:
   new_point_distance_m: 0.1     # [m] reading points farther than this from the map are added; default 0.1
@@ -82,3 +84,4 @@ ros:                            # the node / nodelet only
   load_map_on_start: false      # load map_file at start-up (an invalid file stops start-up); default false
   initial_mode: mapping         # mapping | localization; default mapping
   publish_map_every_n_sweeps: 1 # [-] point_map / static_map / dynamic_points every n sweeps (when subscribed); default 1
+  no_return_wait_s: 0.2         # [s] a sweep waits this long for its laser/sweep_no_return cloud (dynamic.use_no_return_rays); default 0.2

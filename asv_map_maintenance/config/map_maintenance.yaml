@@ -72,6 +72,13 @@ dynamic:                        # Pomerleau et al. ICRA 2014 (ethzasl DynamicMap
   max_dynamic: 0.95             # [-] P(dynamic) latched once it reaches this; default 0.95
   sensor_range_m: 80.0          # [m] map points farther from the sensor are not updated; default 80
   origin_chunk_m: 0.2           # [m] sweep points with origins within this share one angular grid; default 0.2
+  # Beyond the reference: beams with no return within the laser's range (REP-117 +Inf, the
+  # assembler's /laser/sweep_no_return) are readings beyond every map point along them, so the water
+  # behind a boat that left sees its old points through. Off = the reference rule; default true
+  use_no_return_rays: true
+  # [m] a ray without return counts as a reading this far out (shorter: its own length); beyond it
+  # map points count as occluded. Bounds the reach, hence the cost, of the update; default 20
+  no_return_range_m: 20.0
 
 map:
   new_point_distance_m: 0.1     # [m] reading points farther than this from the map are added; default 0.1
@@ -97,3 +104,4 @@ ros:                            # the node / nodelet only
   load_map_on_start: false      # load map_file at start-up (an invalid file stops start-up); default false
   initial_mode: mapping         # mapping | localization; default mapping
   publish_map_every_n_sweeps: 1 # [-] point_map / static_map / dynamic_points every n sweeps (when subscribed); default 1
+  no_return_wait_s: 0.2         # [s] a sweep waits this long for its laser/sweep_no_return cloud (dynamic.use_no_return_rays); default 0.2

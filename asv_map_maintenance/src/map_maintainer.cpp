@@ -148,7 +148,16 @@ SweepOutcome MapMaintainer::processSweep(Sweep sweep, const Eigen::Isometry3d& p
     const Eigen::Isometry3f T = correction_.cast<float>();
     for (auto& p : sweep.points) p = T * p;
     for (auto& o : sweep.origins) o = T * o;
-    out.dynamic = dynamic_.update(sweep, map_.get());
+    if (params_.dynamic.use_no_return_rays && !sweep.no_return_ends.empty()) {
+      // The rays join the readings of the update only; the map grows from the points alone.
+      for (auto& e : sweep.no_return_ends) e = T * e;
+      for (auto& o : sweep.no_return_origins) o = T * o;
+      out.dynamic = dynamic_.update(withNoReturnReadings(sweep, params_.dynamic.no_return_range_m),
+                                    map_.get());
+      out.no_return_rays = sweep.no_return_ends.size();
+    } else {
+      out.dynamic = dynamic_.update(sweep, map_.get());
+    }
     out.added = map_->addPoints(sweep.points, sweep.stamp_s, params_.dynamic.prior_dynamic);
     out.index_rebuilt = map_->rebuildIndexIfStale();
   }

@@ -67,6 +67,8 @@ MapMaintenanceParams readParams(asv_common::StrictConfig* c, const std::string& 
   d.max_dynamic = c->getDouble(k("dynamic.max_dynamic"), 0.5, 1.0);
   d.sensor_range_m = c->getDouble(k("dynamic.sensor_range_m"), 0.1, 10000.0);
   d.origin_chunk_m = c->getDouble(k("dynamic.origin_chunk_m"), 0.001, 100.0);
+  d.use_no_return_rays = c->getBool(k("dynamic.use_no_return_rays"));
+  d.no_return_range_m = c->getDouble(k("dynamic.no_return_range_m"), 0.1, 10000.0);
 
   auto& m = p.map;
   m.new_point_distance_m = c->getDouble(k("map.new_point_distance_m"), 0.001, 100.0);
@@ -101,6 +103,7 @@ NodeParams readNodeParams(asv_common::StrictConfig* c, const std::string& prefix
   rp.load_map_on_start = c->getBool(k("ros.load_map_on_start"));
   rp.initial_mode = c->getString(k("ros.initial_mode"), {"mapping", "localization"});
   rp.publish_map_every_n_sweeps = c->getInt(k("ros.publish_map_every_n_sweeps"), 1, 100000);
+  rp.no_return_wait_s = c->getDouble(k("ros.no_return_wait_s"), 0.0, 5.0);
   if (rp.base_frame.empty()) c->addError(k("ros.base_frame"), "must not be empty");
   if (rp.load_map_on_start && rp.map_file.empty()) {
     c->addError(k("ros.map_file"), "must be set when load_map_on_start is true");

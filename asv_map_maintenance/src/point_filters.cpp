@@ -78,7 +78,24 @@ SweepRejections sanitizeSweep(Sweep* sweep, double min_range_m, double max_range
     throw std::invalid_argument("sweep has " + std::to_string(n) + " points but " +
                                 std::to_string(sweep->time_offsets_s.size()) + " time offsets");
   }
+  if (sweep->no_return_ends.size() != sweep->no_return_origins.size()) {
+    throw std::invalid_argument("sweep has " + std::to_string(sweep->no_return_ends.size()) +
+                                " rays without return but " +
+                                std::to_string(sweep->no_return_origins.size()) + " origins");
+  }
   SweepRejections rejected;
+  std::size_t rays_kept = 0;
+  for (std::size_t i = 0; i < sweep->no_return_ends.size(); ++i) {
+    if (!sweep->no_return_ends[i].allFinite() || !sweep->no_return_origins[i].allFinite()) {
+      ++rejected.no_return_non_finite;
+      continue;
+    }
+    sweep->no_return_ends[rays_kept] = sweep->no_return_ends[i];
+    sweep->no_return_origins[rays_kept] = sweep->no_return_origins[i];
+    ++rays_kept;
+  }
+  sweep->no_return_ends.resize(rays_kept);
+  sweep->no_return_origins.resize(rays_kept);
   const double min2 = min_range_m * min_range_m;
   const double max2 = max_range_m * max_range_m;
   std::size_t kept = 0;
@@ -104,6 +121,30 @@ SweepRejections sanitizeSweep(Sweep* sweep, double min_range_m, double max_range
   sweep->origins.resize(kept);
   if (has_times) sweep->time_offsets_s.resize(kept);
   return rejected;
+}
+
+Sweep withNoReturnReadings(const Sweep& sweep, double ray_range_m) {
+  Sweep readings;
+  readings.stamp_s = sweep.stamp_s;
+  const std::size_t n = sweep.points.size() + sweep.no_return_ends.size();
+  readings.points.reserve(n);
+  readings.origins.reserve(n);
+  readings.points = sweep.points;
+  readings.origins = sweep.origins;
+  const float range = static_cast<float>(ray_range_m);
+  for (std::size_t i = 0; i < sweep.no_return_ends.size(); ++i) {
+    const Eigen::Vector3f& o = sweep.no_return_origins[i];
+    const Eigen::Vector3f ray = sweep.no_return_ends[i] - o;
+    const float length = ray.norm();
+    readings.points.push_back(length > range ? Eigen::Vector3f(o + ray * (range / length))
+                                             : sweep.no_return_ends[i]);
+    readings.origins.push_back(o);
+  }
+  if (!sweep.time_offsets_s.empty()) {
+    readings.time_offsets_s = sweep.time_offsets_s;
+    readings.time_offsets_s.resize(n, 0.f);  // a ray never confirms: its time is never used
+  }
+  return readings;
 }
 
 }  // namespace asv_map_maintenance

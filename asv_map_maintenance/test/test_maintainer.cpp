@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 using namespace asv_map_maintenance;
 
@@ -128,6 +129,97 @@ TEST(MapMaintainer, CorrectPoseSeedsTheNextRegistration) {
   out = mm.processSweep(assembledSweep(truth, prior, 3.0, 3), prior);
   ASSERT_TRUE(out.registration.accepted) << out.registration.reason;
   EXPECT_LT((out.corrected_pose.translation() - truth.translation()).norm(), 0.02);
+}
+
+// A boat moored with open water behind it leaves between two sessions. Water returns nothing, so
+// the reference rule never sees its old points through (no reading behind them) and they keep
+// the prior; the rays without return (dynamic.use_no_return_rays) see them through. The rays
+// never enter the map and leave the static structure static.
+TEST(MapMaintainer, RaysWithoutReturnSeeThroughABoatThatLeftOpenWater) {
+  asv_test::Scene harbour = asv_test::harbourScene();
+  harbour.has_ground = false;  // water
+  asv_test::Scene with_boat = harbour;
+  const asv_test::Box boat{{0.f, 12.f, 0.f}, {2.f, 15.f, 1.2f}};  // nothing behind it to the north
+  with_boat.boxes.push_back(boat);
+  asv_test::ScanPattern pattern;
+  pattern.azimuth_step_rad = 0.0107f;
+  pattern.keep_misses = true;
+  const auto sweepFrom = [&](const asv_test::Scene& scene, const Eigen::Vector3f& o, double stamp,
+                             unsigned seed) {
+    pattern.seed = seed;
+    return asv_test::castSweep(scene, o, o + Eigen::Vector3f(0.3f, 0.f, 0.f), pattern, stamp);
+  };
+  const auto run = [&](bool use_rays, std::size_t* boat_points, std::size_t* boat_dynamic,
+                       std::size_t* wall_points, std::size_t* wall_static) {
+    MapMaintenanceParams p;
+    p.dynamic.use_no_return_rays = use_rays;
+    MapMaintainer mm(p);
+    const Eigen::Isometry3d identity = Eigen::Isometry3d::Identity();
+    for (int k = 0; k < 3; ++k) {  // session 1: the boat is there
+      const SweepOutcome out = mm.processSweep(
+          sweepFrom(with_boat, Eigen::Vector3f(-1.f + k, 4.f, 1.5f), 1.0 + k, k), identity);
+      EXPECT_TRUE(out.processed) << out.error;
+    }
+    for (int k = 0; k < 6; ++k) {  // session 2, months later: gone
+      const SweepOutcome out = mm.processSweep(
+          sweepFrom(harbour, Eigen::Vector3f(-1.f + 0.5f * k, 4.5f, 1.5f), 1e7 + k, 100 + k),
+          identity);
+      EXPECT_TRUE(out.processed) << out.error;
+      EXPECT_TRUE(out.registration.accepted) << out.registration.reason;
+      EXPECT_EQ(out.no_return_rays > 0, use_rays);
+    }
+    const PointMap& map = mm.map();
+    *boat_points = *boat_dynamic = *wall_points = *wall_static = 0;
+    for (std::size_t i = 0; i < map.size(); ++i) {
+      const Eigen::Vector3f& q = map.positions()[i];
+      const bool on_boat = (q.array() >= boat.min.array() - 0.05f).all() &&
+                           (q.array() <= boat.max.array() + 0.05f).all();
+      if (on_boat) {
+        ++*boat_points;
+        *boat_dynamic += map.pDynamic()[i] >= 0.5f ? 1 : 0;
+      } else if (std::fabs(q.x() - 6.f) < 0.05f && q.z() > 0.1f) {
+        ++*wall_points;  // the boathouse's near wall, seen in both sessions
+        *wall_static += map.pDynamic()[i] < 0.5f ? 1 : 0;
+      }
+    }
+    return map.size();
+  };
+  std::size_t boat_points = 0, boat_dynamic = 0, wall = 0, wall_static = 0;
+  const std::size_t size_with = run(true, &boat_points, &boat_dynamic, &wall, &wall_static);
+  std::size_t ref_boat = 0, ref_dynamic = 0, ref_wall = 0, ref_static = 0;
+  const std::size_t size_without = run(false, &ref_boat, &ref_dynamic, &ref_wall, &ref_static);
+  std::printf(
+      "[no return] boat points %zu: dynamic %zu with the rays, %zu without; wall %zu: static %zu "
+      "with, %zu without; map %zu / %zu points\n",
+      boat_points, boat_dynamic, ref_dynamic, wall, wall_static, ref_static, size_with,
+      size_without);
+  ASSERT_GT(boat_points, 100u);
+  EXPECT_GE(static_cast<double>(boat_dynamic) / boat_points, 0.9);
+  // Without the rays only the few boat points with the boathouse behind them are seen through.
+  EXPECT_LE(static_cast<double>(ref_dynamic) / ref_boat, 0.2);
+  ASSERT_GT(wall, 100u);
+  EXPECT_GE(static_cast<double>(wall_static) / wall, 0.95);
+  // The rays end beyond it; only a ray passing its silhouette can be a point's nearest reading.
+  EXPECT_GE(wall_static, ref_static * 99 / 100);
+  EXPECT_EQ(size_with, size_without);  // the rays are never map points
+}
+
+TEST(MapMaintainer, RaysWithoutReturnAreSanitisedAndCheckedForSize) {
+  Sweep s;
+  s.points = {Eigen::Vector3f(5.f, 0.f, 0.f)};
+  s.origins = {Eigen::Vector3f::Zero()};
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  s.no_return_ends = {Eigen::Vector3f(30.f, 0.f, 0.f), Eigen::Vector3f(nan, 0.f, 0.f),
+                      Eigen::Vector3f(0.f, 30.f, 0.f)};
+  s.no_return_origins = {Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero(),
+                         Eigen::Vector3f(0.f, nan, 0.f)};
+  const SweepRejections r = sanitizeSweep(&s, 0.1, 80.0);
+  EXPECT_EQ(r.no_return_non_finite, 2u);
+  ASSERT_EQ(s.no_return_ends.size(), 1u);
+  EXPECT_EQ(s.no_return_ends[0], Eigen::Vector3f(30.f, 0.f, 0.f));
+  EXPECT_EQ(s.no_return_origins.size(), 1u);
+  s.no_return_origins.clear();
+  EXPECT_THROW(sanitizeSweep(&s, 0.1, 80.0), std::invalid_argument);
 }
 
 TEST(PointMap, SearchStructureKeptUntilEnoughChangeAndSizeBounded) {

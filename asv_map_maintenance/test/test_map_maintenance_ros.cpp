@@ -23,7 +23,9 @@
 
 namespace {
 
-sensor_msgs::PointCloud2 toCloud(const asv_map_maintenance::Sweep& s, const ros::Time& stamp) {
+sensor_msgs::PointCloud2 toCloud(const std::vector<Eigen::Vector3f>& points,
+                                 const std::vector<Eigen::Vector3f>& origins,
+                                 const ros::Time& stamp) {
   sensor_msgs::PointCloud2 c;
   c.header.stamp = stamp;
   c.header.frame_id = "map";
@@ -39,16 +41,20 @@ sensor_msgs::PointCloud2 toCloud(const asv_map_maintenance::Sweep& s, const ros:
     c.fields.push_back(f);
   }
   c.height = 1;
-  c.width = static_cast<uint32_t>(s.points.size());
+  c.width = static_cast<uint32_t>(points.size());
   c.point_step = 32;
   c.row_step = c.point_step * c.width;
   c.data.resize(c.row_step);
-  for (std::size_t i = 0; i < s.points.size(); ++i) {
-    float v[8] = {s.points[i].x(),     s.points[i].y(),  s.points[i].z(),  100.f,
-                  s.time_offsets_s[i], s.origins[i].x(), s.origins[i].y(), s.origins[i].z()};
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    float v[8] = {points[i].x(), points[i].y(),  points[i].z(),  100.f,
+                  0.f,           origins[i].x(), origins[i].y(), origins[i].z()};
     std::memcpy(&c.data[i * 32], v, 32);
   }
   return c;
+}
+
+sensor_msgs::PointCloud2 toCloud(const asv_map_maintenance::Sweep& s, const ros::Time& stamp) {
+  return toCloud(s.points, s.origins, stamp);
 }
 
 Eigen::Isometry3d pose(double yaw, const Eigen::Vector3d& t) {
@@ -206,6 +212,58 @@ TEST(MapMaintenanceNode, CorrectsPriorAndServesTheMap) {
   bounded.request.radius_m = 4.0;
   ASSERT_TRUE(ros::service::call(ns + "get_bounded_map", bounded));
   EXPECT_EQ(bounded.response.map.width, 0u);  // empty after reset
+
+  // Rays without return on laser/sweep_no_return, paired by stamp: a boat with open water behind
+  // it leaves; only the rays can see its map points through (no reading lies behind them).
+  set_mode.request.mode = "mapping";
+  ASSERT_TRUE(ros::service::call(ns + "set_mode", set_mode));
+  auto rays_pub = nh.advertise<sensor_msgs::PointCloud2>("laser/sweep_no_return", 2);
+  ASSERT_TRUE(waitFor([&] { return rays_pub.getNumSubscribers() > 0; }, 20.0))
+      << "node did not subscribe to laser/sweep_no_return";
+  asv_test::Scene water = asv_test::harbourScene();
+  water.has_ground = false;
+  asv_test::Scene with_boat = water;
+  const asv_test::Box boat{{0.f, 12.f, 0.f}, {2.f, 15.f, 1.2f}};
+  with_boat.boxes.push_back(boat);
+  asv_test::ScanPattern pattern;
+  pattern.keep_misses = true;
+  const Eigen::Vector3f origin(0.f, 4.f, 1.5f);  // prior on TF: identity, the truth here
+  const auto before = asv_test::castSweep(with_boat, origin, origin, pattern, 0.0);
+  const auto after = asv_test::castSweep(water, origin, origin, pattern, 0.0);
+  ASSERT_GT(after.no_return_ends.size(), 1000u);
+  last_map.reset();
+  odoms.clear();
+  sweep_pub.publish(toCloud(before, stamp + ros::Duration(10.0)));
+  ASSERT_TRUE(waitFor([&] { return odoms.size() == 1; }, 10.0));
+  rays_pub.publish(
+      toCloud(after.no_return_ends, after.no_return_origins, stamp + ros::Duration(12.0)));
+  sweep_pub.publish(toCloud(after, stamp + ros::Duration(12.0)));
+  ASSERT_TRUE(waitFor([&] { return odoms.size() == 2; }, 10.0));
+  ASSERT_TRUE(waitFor(
+      [&] { return last_map != nullptr && last_map->header.stamp == stamp + ros::Duration(12.0); },
+      5.0));
+  std::size_t boat_points = 0, seen_through = 0;
+  int p_offset = -1;
+  for (const auto& f : last_map->fields)
+    if (f.name == "p_dynamic") p_offset = static_cast<int>(f.offset);
+  ASSERT_GE(p_offset, 0);
+  for (uint32_t i = 0; i < last_map->width; ++i) {
+    float xyz[3], p_dynamic = 0.f;
+    const std::uint8_t* point = &last_map->data[i * last_map->point_step];
+    std::memcpy(xyz, point, 12);
+    std::memcpy(&p_dynamic, point + p_offset, 4);
+    const Eigen::Vector3f q(xyz[0], xyz[1], xyz[2]);
+    if (!((q.array() >= boat.min.array() - 0.05f).all() &&
+          (q.array() <= boat.max.array() + 0.05f).all()))
+      continue;
+    ++boat_points;
+    seen_through += p_dynamic > 0.5f ? 1 : 0;  // one seen-through update lifts it above the prior
+  }
+  std::printf("[node] boat points %zu, %zu seen through by the rays without return\n", boat_points,
+              seen_through);
+  ASSERT_GT(boat_points, 50u);
+  EXPECT_GE(seen_through, boat_points * 8 / 10);
+
   for (const std::string& f : {path, bad, path.substr(0, path.size() - 4) + "_static.pcd",
                                path.substr(0, path.size() - 4) + "_dynamic.pcd"}) {
     std::remove(f.c_str());

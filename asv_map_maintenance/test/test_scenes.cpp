@@ -82,7 +82,13 @@ asv_map_maintenance::Sweep castSweep(const Scene& scene, const Eigen::Vector3f& 
           best = std::min(best, t);
         }
       }
-      if (!(best <= p.max_range_m)) continue;
+      if (!(best <= p.max_range_m)) {
+        if (p.keep_misses) {
+          sweep.no_return_ends.push_back(o + p.max_range_m * d);
+          sweep.no_return_origins.push_back(o);
+        }
+        continue;
+      }
       const float r = best + (p.range_noise_m > 0.f ? p.range_noise_m * noise(rng) : 0.f);
       sweep.points.push_back(o + r * d);
       sweep.origins.push_back(o);
@@ -123,6 +129,8 @@ void transformSweep(const Eigen::Isometry3d& T, asv_map_maintenance::Sweep* swee
   const Eigen::Isometry3f Tf = T.cast<float>();
   for (auto& p : sweep->points) p = Tf * p;
   for (auto& o : sweep->origins) o = Tf * o;
+  for (auto& e : sweep->no_return_ends) e = Tf * e;
+  for (auto& o : sweep->no_return_origins) o = Tf * o;
 }
 
 std::string sharedDirCandidate() {

@@ -37,10 +37,12 @@ struct ScanPattern {
   float max_range_m = 40.f;
   float range_noise_m = 0.0f;  // [m] Gaussian noise along the ray (fixed seed)
   unsigned seed = 7;
+  bool keep_misses = false;  // misses become Sweep::no_return_* rays ending at max_range_m
 };
 
 /// Casts the pattern from a sensor origin that moves linearly from origin_start to origin_end
-/// over the sweep (elevation-major order, like a nodding laser). Misses are dropped.
+/// over the sweep (elevation-major order, like a nodding laser). Misses are dropped, or kept as
+/// rays without return (pattern.keep_misses).
 asv_map_maintenance::Sweep castSweep(const Scene& scene, const Eigen::Vector3f& origin_start,
                                      const Eigen::Vector3f& origin_end, const ScanPattern& pattern,
                                      double stamp_s);
@@ -50,7 +52,7 @@ asv_map_maintenance::Sweep castSweep(const Scene& scene, const Eigen::Vector3f& 
 void sampleSurfaces(const Scene& scene, float spacing_m, std::vector<Eigen::Vector3f>* points,
                     std::vector<Eigen::Vector3f>* normals);
 
-/// Applies a rigid transform to points and origins.
+/// Applies a rigid transform to points and origins (and the rays without return).
 void transformSweep(const Eigen::Isometry3d& T, asv_map_maintenance::Sweep* sweep);
 
 /// Shared-data folder: $ASV_SHARED_DIR, else the CMake default; empty if absent.

@@ -6,6 +6,7 @@
 // material name), so nothing here can drift from the simulator.
 //   - boathouse points (static in both sessions) end static (P < 0.5): >= 90 %
 //   - session-1 map points on the October boat (it swung away by April) end dynamic: >= 90 %
+//     (with the assembler's rays without return, /laser/sweep_no_return, as seen-through evidence)
 //   - the willow's foliage (bare in October, leafy in April) is an appeared change cluster, and so
 //     is the boat where it lies in April.
 #include "asv_map_maintenance/change_report.h"
@@ -139,6 +140,12 @@ Session simulateSession(const std::string& dir, const std::string& scenario, dou
     }
   }
   rosbag::Bag bag(sweep_bag);
+  std::map<double, sensor_msgs::PointCloud2ConstPtr> no_return;  // by stamp
+  for (const auto& m :
+       rosbag::View(bag, rosbag::TopicQuery(std::vector<std::string>{"/laser/sweep_no_return"}))) {
+    const auto cloud = m.instantiate<sensor_msgs::PointCloud2>();
+    if (cloud) no_return[cloud->header.stamp.toSec()] = cloud;
+  }
   rosbag::View view(bag, rosbag::TopicQuery(std::vector<std::string>{"/laser/sweep"}));
   for (const auto& m : view) {
     const auto cloud = m.instantiate<sensor_msgs::PointCloud2>();
@@ -148,6 +155,13 @@ Session simulateSession(const std::string& dir, const std::string& scenario, dou
     if (!sweepFromCloud(*cloud, &sweep, &error)) {
       ADD_FAILURE() << "malformed sweep from assemble_bag: " << error;
       continue;
+    }
+    const auto rays = no_return.find(sweep.stamp_s);
+    if (rays == no_return.end()) {
+      ADD_FAILURE() << "assemble_bag wrote no /laser/sweep_no_return for the sweep at "
+                    << sweep.stamp_s;
+    } else if (!addNoReturnFromCloud(*rays->second, &sweep, &error)) {
+      ADD_FAILURE() << "malformed no-return cloud from assemble_bag: " << error;
     }
     auto it = truth.lower_bound(sweep.stamp_s);  // ground truth at 100 Hz: nearest sample
     if (it == truth.end()) --it;
@@ -286,7 +300,10 @@ TEST(SimulatedSessions, OctoberThenAprilBoathouseStaticBoatDynamicWillowAppeared
       100.0 * boat_seen_ratio);
   EXPECT_GT(boat_seen, 150u);
   EXPECT_GE(boat_seen_ratio, 0.90);
-  EXPECT_GE(boat_ratio, 0.80);  // the waterline band (no return behind it) is the rest
+  // The figure. The waterline band has only water behind it, which returns nothing: those
+  // points are seen through by the beams without return (dynamic.use_no_return_rays); with the
+  // reference rule alone they kept the prior and the boat ended 86 % dynamic.
+  EXPECT_GE(boat_ratio, 0.90);
 
   // Willow: its April foliage appears in the change report.
   const ChangeReport report =

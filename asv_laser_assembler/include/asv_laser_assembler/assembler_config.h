@@ -25,6 +25,7 @@ struct AssemblerConfig {
   double max_scan_duration = 0.05;  ///< [s]
   double range_min = 0.1;           ///< [m]
   double range_max = 30.0;          ///< [m]
+  bool no_return_rays = true;       ///< keep +Inf beams as Sweep::no_return (free space)
   double max_encoder_gap = 0.05;    ///< [s]
   double stall_timeout = 0.5;       ///< [s]
   double stall_tolerance = 1e-4;    ///< [rad]

@@ -3,6 +3,8 @@
 //   tum:file
 //                [--scan-topic /laser/scan] [--encoder-topic /laser/encoder]
 //                (--pcd-dir DIR | --ply-dir DIR | --out-bag out.bag)
+// --out-bag writes /laser/sweep and, with the same stamps, /laser/sweep_no_return (free-space
+// rays).
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -45,6 +47,8 @@ int main(int argc, char** argv) {
       } else if (args.has("--ply-dir")) {
         writeSweepPly(args.get("--ply-dir", "") + "/" + name + ".ply", sweep);
       } else {
+        out_bag.write("/laser/sweep_no_return", ros::Time(sweep.start_time),
+                      *noReturnToPointCloud2(sweep, options.node_options.fixed_frame));
         out_bag.write("/laser/sweep", ros::Time(sweep.start_time),
                       *toPointCloud2(sweep, options.node_options.fixed_frame));
       }

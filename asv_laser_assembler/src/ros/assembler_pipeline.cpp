@@ -25,6 +25,7 @@ namespace asv_laser_assembler {
   X(scans_rejected_intensity_size) \
   X(beams_total) \
   X(beams_out_of_range) \
+  X(beams_no_return) \
   X(beams_no_encoder) \
   X(beams_encoder_stalled) \
   X(beams_encoder_too_fast) \

@@ -28,6 +28,8 @@ AssemblerRos::AssemblerRos(ros::NodeHandle nh, ros::NodeHandle private_nh, std::
     connectionChanged();
   };
   sweep_pub_ = nh_.advertise<sensor_msgs::PointCloud2>("/laser/sweep", 2, changed, changed);
+  // Free-space rays of each sweep, same stamp; assembled only while /laser/sweep has subscribers.
+  no_return_pub_ = nh_.advertise<sensor_msgs::PointCloud2>("/laser/sweep_no_return", 2);
   diagnostics_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
   diagnostics_timer_ =
       nh_.createWallTimer(ros::WallDuration(options_.diagnostics_period),
@@ -84,6 +86,10 @@ void AssemblerRos::tfCallback(const tf2_msgs::TFMessageConstPtr& message, bool i
 
 void AssemblerRos::processAndPublish(double now) {
   for (const Sweep& sweep : pipeline_->process(now)) {
+    // The rays first: a map maintenance nodelet in the same manager then has them when the sweep
+    // (which it pairs them with by stamp) arrives.
+    if (no_return_pub_.getNumSubscribers() > 0)
+      no_return_pub_.publish(noReturnToPointCloud2(sweep, options_.fixed_frame));
     sweep_pub_.publish(toPointCloud2(sweep, options_.fixed_frame));
   }
   reportDrops();

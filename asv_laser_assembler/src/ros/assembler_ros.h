@@ -45,7 +45,7 @@ class AssemblerRos {
   tf2::BufferCore tf_buffer_;
   std::unique_ptr<AssemblerPipeline> pipeline_;
 
-  ros::Publisher sweep_pub_, diagnostics_pub_;
+  ros::Publisher sweep_pub_, no_return_pub_, diagnostics_pub_;
   ros::Subscriber scan_sub_, encoder_sub_, tf_sub_, tf_static_sub_;
   ros::WallTimer diagnostics_timer_;
 

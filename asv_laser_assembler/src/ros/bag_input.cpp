@@ -67,12 +67,13 @@ std::string summarise(const AssemblerCounters& c) {
     << c.scans_rejected_stamp << " stamp, " << c.scans_rejected_time_increment << " timing, "
     << c.scans_rejected_angles << " angles, " << c.scans_rejected_range_limits << " range limits, "
     << c.scans_rejected_intensity_size << " intensities); beams " << c.beams_total << ": "
-    << c.points_assembled << " points, " << c.beams_out_of_range << " out of range, "
-    << c.beams_no_encoder << " no encoder, " << c.beams_encoder_stalled << " stalled, "
-    << c.beams_encoder_too_fast << " encoder too fast, " << c.beams_no_pose << " no pose, "
-    << c.beams_bad_intensity << " bad intensity; samples rejected: " << c.encoder_samples_rejected
-    << " encoder, " << c.pose_samples_rejected << " pose; sweeps: " << c.sweeps_emitted
-    << " emitted, " << c.sweeps_rejected_too_few_points << " too small, " << c.sweeps_closed_by_gap
+    << c.points_assembled << " points, " << c.beams_out_of_range << " out of range ("
+    << c.beams_no_return << " of them no return), " << c.beams_no_encoder << " no encoder, "
+    << c.beams_encoder_stalled << " stalled, " << c.beams_encoder_too_fast << " encoder too fast, "
+    << c.beams_no_pose << " no pose, " << c.beams_bad_intensity
+    << " bad intensity; samples rejected: " << c.encoder_samples_rejected << " encoder, "
+    << c.pose_samples_rejected << " pose; sweeps: " << c.sweeps_emitted << " emitted, "
+    << c.sweeps_rejected_too_few_points << " too small, " << c.sweeps_closed_by_gap
     << " closed at an outage, " << c.sweeps_closed_too_long << " closed as too long";
   return s.str();
 }

@@ -23,12 +23,15 @@ ScanView toScanView(const sensor_msgs::LaserScan& scan) {
   return v;
 }
 
-sensor_msgs::PointCloud2Ptr toPointCloud2(const Sweep& sweep, const std::string& frame_id) {
+namespace {
+
+sensor_msgs::PointCloud2Ptr cloudOf(const std::vector<SweepPoint>& points, double stamp,
+                                    const std::string& frame_id) {
   sensor_msgs::PointCloud2Ptr cloud(new sensor_msgs::PointCloud2);
-  cloud->header.stamp = ros::Time(sweep.start_time);
+  cloud->header.stamp = ros::Time(stamp);
   cloud->header.frame_id = frame_id;
   cloud->height = 1;
-  cloud->width = static_cast<uint32_t>(sweep.points.size());
+  cloud->width = static_cast<uint32_t>(points.size());
   const char* names[] = {"x",        "y",        "z",        "intensity",
                          "t_offset", "origin_x", "origin_y", "origin_z"};
   for (uint32_t i = 0; i < 8; ++i) {
@@ -44,9 +47,18 @@ sensor_msgs::PointCloud2Ptr toPointCloud2(const Sweep& sweep, const std::string&
   cloud->row_step = cloud->point_step * cloud->width;
   cloud->is_dense = true;  // only finite points are assembled
   cloud->data.resize(cloud->row_step);
-  if (!sweep.points.empty())
-    std::memcpy(cloud->data.data(), sweep.points.data(), cloud->data.size());
+  if (!points.empty()) std::memcpy(cloud->data.data(), points.data(), cloud->data.size());
   return cloud;
+}
+
+}  // namespace
+
+sensor_msgs::PointCloud2Ptr toPointCloud2(const Sweep& sweep, const std::string& frame_id) {
+  return cloudOf(sweep.points, sweep.start_time, frame_id);
+}
+
+sensor_msgs::PointCloud2Ptr noReturnToPointCloud2(const Sweep& sweep, const std::string& frame_id) {
+  return cloudOf(sweep.no_return, sweep.start_time, frame_id);
 }
 
 Eigen::Isometry3d toIsometry(const geometry_msgs::Transform& transform) {

@@ -34,6 +34,7 @@ struct SweepOutcome {
   AddPointsResult added;
   bool index_rebuilt = false;
   bool extended_unregistered = false;  // rejected for low overlap, merged at the prior pose
+  std::size_t no_return_rays = 0;      // rays without return used by the dynamic update
   /// Pose of base_link in map: registration correction applied to the prior (prior if rejected).
   Eigen::Isometry3d corrected_pose = Eigen::Isometry3d::Identity();
 };

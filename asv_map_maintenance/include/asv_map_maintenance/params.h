@@ -64,16 +64,19 @@ struct IcpParams {
 
 /// Dynamic-probability rule of Pomerleau et al. ICRA 2014 (ethzasl_icp_mapping DynamicMapper).
 struct DynamicParams {
-  double prior_dynamic = 0.5;    // [-] P(dynamic) given to a new map point
-  double max_angle_rad = 0.02;   // [rad] angular search radius about the sensor origin
-  double eps_a = 0.05;           // [-] angular tolerance: distance tolerance d_max = eps_a*range
-  double eps_d = 0.02;           // [m] distance below which a reading confirms a map point
-  double alpha = 0.99;           // [-] transition probability static -> static
-  double beta = 0.99;            // [-] transition probability dynamic -> dynamic
-  double max_dynamic = 0.95;     // [-] P(dynamic) latched at this value once reached
-  double sensor_range_m = 80.0;  // [m] map points farther from the sensor are not updated
-  double origin_chunk_m = 0.2;   // [m] sweep points whose sensor origins lie within this of
-                                 //     each other share one angular search grid
+  double prior_dynamic = 0.5;       // [-] P(dynamic) given to a new map point
+  double max_angle_rad = 0.02;      // [rad] angular search radius about the sensor origin
+  double eps_a = 0.05;              // [-] angular tolerance: distance tolerance d_max = eps_a*range
+  double eps_d = 0.02;              // [m] distance below which a reading confirms a map point
+  double alpha = 0.99;              // [-] transition probability static -> static
+  double beta = 0.99;               // [-] transition probability dynamic -> dynamic
+  double max_dynamic = 0.95;        // [-] P(dynamic) latched at this value once reached
+  double sensor_range_m = 80.0;     // [m] map points farther from the sensor are not updated
+  double origin_chunk_m = 0.2;      // [m] sweep points whose sensor origins lie within this of
+                                    //     each other share one angular search grid
+  bool use_no_return_rays = true;   // beams without return (Sweep::no_return_*) count as readings
+                                    //     beyond every map point along them (seen through)
+  double no_return_range_m = 20.0;  // [m] how far along a ray without return that holds
 };
 
 /// Map bookkeeping.
@@ -108,6 +111,8 @@ struct NodeParams {
   bool load_map_on_start = false;        // load map_file at start-up (refuse to start if invalid)
   std::string initial_mode = "mapping";  // mapping | localization
   int publish_map_every_n_sweeps = 1;    // [-] map topics are published every n processed sweeps
+  double no_return_wait_s = 0.2;  // [s] a sweep waits this long for its laser/sweep_no_return
+                                  //     cloud (two topics: either may arrive first)
 };
 
 /// Reads the "ros" section (under `prefix`); errors are collected in `config`.

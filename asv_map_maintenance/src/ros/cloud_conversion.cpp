@@ -1,6 +1,7 @@
 #include "asv_map_maintenance/ros/cloud_conversion.h"
 
 #include <cstring>
+#include <utility>
 
 namespace asv_map_maintenance {
 
@@ -59,6 +60,19 @@ bool sweepFromCloud(const sensor_msgs::PointCloud2& cloud, Sweep* sweep, std::st
       if (f[6]) sweep->time_offsets_s[k] = v[6];
     }
   }
+  return true;
+}
+
+bool addNoReturnFromCloud(const sensor_msgs::PointCloud2& cloud, Sweep* sweep, std::string* error) {
+  Sweep rays;
+  if (!sweepFromCloud(cloud, &rays, error)) return false;
+  if (rays.stamp_s != sweep->stamp_s) {
+    *error = "no-return cloud stamped " + std::to_string(rays.stamp_s) + ", sweep " +
+             std::to_string(sweep->stamp_s);
+    return false;
+  }
+  sweep->no_return_ends = std::move(rays.points);
+  sweep->no_return_origins = std::move(rays.origins);
   return true;
 }
 

@@ -8,6 +8,7 @@
 #include <nodelet/nodelet.h>
 #include <tf2_eigen/tf2_eigen.h>
 
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
@@ -70,6 +71,16 @@ MapMaintenanceRos::MapMaintenanceRos(ros::NodeHandle nh, ros::NodeHandle pnh,
       pnh.advertiseService("correct_pose", &MapMaintenanceRos::onCorrectPose, this));
   // The sweep is always needed (it builds the map), so this subscription is not lazy.
   sweep_sub_ = nh.subscribe("laser/sweep", 2, &MapMaintenanceRos::onSweep, this);
+  // The assembler publishes each sweep's rays without return just before the sweep, same stamp.
+  if (maintainer_->params().dynamic.use_no_return_rays) {
+    ros::SubscribeOptions options = ros::SubscribeOptions::create<sensor_msgs::PointCloud2>(
+        "laser/sweep_no_return", 4,
+        [this](const sensor_msgs::PointCloud2ConstPtr& cloud) { onNoReturn(cloud); },
+        ros::VoidPtr(), &no_return_queue_);
+    no_return_sub_ = nh.subscribe(options);
+    no_return_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &no_return_queue_);
+    no_return_spinner_->start();
+  }
   NODELET_INFO("map maintenance ready in %s mode (config %s)", rp.initial_mode.c_str(),
                config_file.c_str());
 }
@@ -88,6 +99,38 @@ bool MapMaintenanceRos::lookupPrior(const ros::Time& stamp, Eigen::Isometry3d* p
   }
 }
 
+MapMaintenanceRos::~MapMaintenanceRos() {
+  if (no_return_spinner_) no_return_spinner_->stop();
+  no_return_sub_.shutdown();
+}
+
+void MapMaintenanceRos::onNoReturn(const sensor_msgs::PointCloud2ConstPtr& cloud) {
+  {
+    std::lock_guard<std::mutex> lock(no_return_mutex_);
+    no_return_.push_back(cloud);
+    while (no_return_.size() > 4) no_return_.pop_front();
+  }
+  no_return_arrived_.notify_all();
+}
+
+sensor_msgs::PointCloud2ConstPtr MapMaintenanceRos::takeNoReturn(const ros::Time& stamp) {
+  std::unique_lock<std::mutex> lock(no_return_mutex_);
+  sensor_msgs::PointCloud2ConstPtr found;
+  const auto paired = [&] {
+    for (auto it = no_return_.begin(); it != no_return_.end(); ++it) {
+      if ((*it)->header.stamp != stamp) continue;
+      found = *it;
+      no_return_.erase(no_return_.begin(), it + 1);  // older ones lost their sweep
+      return true;
+    }
+    return false;
+  };
+  // Wall time: the wait covers the transport of the other topic, not the recording's clock.
+  no_return_arrived_.wait_for(lock, std::chrono::duration<double>(ros_params_.no_return_wait_s),
+                              paired);
+  return found;
+}
+
 void MapMaintenanceRos::onSweep(const sensor_msgs::PointCloud2ConstPtr& cloud) {
   const std::string& map_frame = maintainer_->params().frame.frame_id;
   if (cloud->header.frame_id != map_frame) {
@@ -100,6 +143,21 @@ void MapMaintenanceRos::onSweep(const sensor_msgs::PointCloud2ConstPtr& cloud) {
   if (!sweepFromCloud(*cloud, &sweep, &error)) {
     NODELET_WARN_THROTTLE(5.0, "malformed sweep dropped: %s", error.c_str());
     return;
+  }
+  if (no_return_sub_) {
+    // Without its rays the sweep is still used (the reference rule); the loss is reported.
+    const sensor_msgs::PointCloud2ConstPtr rays = takeNoReturn(cloud->header.stamp);
+    if (!rays) {
+      ++sweeps_without_no_return_;
+      NODELET_WARN_THROTTLE(
+          30.0,
+          "%zu sweeps came without their laser/sweep_no_return cloud (assembler's "
+          "scan.no_return_rays off?): used without free-space evidence",
+          sweeps_without_no_return_);
+    } else if (rays->header.frame_id != map_frame || !addNoReturnFromCloud(*rays, &sweep, &error)) {
+      NODELET_WARN_THROTTLE(5.0, "malformed laser/sweep_no_return cloud ignored: %s",
+                            rays->header.frame_id != map_frame ? "wrong frame" : error.c_str());
+    }
   }
   Eigen::Isometry3d prior;
   if (!lookupPrior(cloud->header.stamp, &prior, &error)) {

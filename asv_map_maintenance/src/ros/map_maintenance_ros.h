@@ -9,12 +9,15 @@
 #include <asv_map_maintenance/GetBoundedMap.h>
 #include <asv_map_maintenance/MapFile.h>
 #include <asv_map_maintenance/SetMode.h>
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <condition_variable>
+#include <deque>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -25,11 +28,17 @@ class MapMaintenanceRos {
  public:
   /// Throws std::runtime_error (naming every bad key) when the configuration is invalid.
   MapMaintenanceRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std::string& name);
+  /// Stops the rays' thread and subscription before the members they use go.
+  ~MapMaintenanceRos();
   /// Used by the NODELET_* logging macros.
   const std::string& getName() const { return name_; }
 
  private:
   void onSweep(const sensor_msgs::PointCloud2ConstPtr& cloud);
+  void onNoReturn(const sensor_msgs::PointCloud2ConstPtr& cloud);
+  /// The laser/sweep_no_return cloud stamped like the sweep (removed from the buffer), waiting up
+  /// to ros.no_return_wait_s for it; null if it does not come.
+  sensor_msgs::PointCloud2ConstPtr takeNoReturn(const ros::Time& stamp);
   void publishMaps(const ros::Time& stamp);
   void onMapSubscriber(const ros::SingleSubscriberPublisher& pub, int which);
   bool onSaveMap(MapFile::Request& req, MapFile::Response& res);
@@ -47,7 +56,14 @@ class MapMaintenanceRos {
   std::mutex mutex_;  // sweeps and services may run on different threads of a nodelet manager
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
-  ros::Subscriber sweep_sub_;
+  ros::Subscriber sweep_sub_, no_return_sub_;
+  // The rays arrive on their own queue and thread, so that a sweep callback can wait for them.
+  ros::CallbackQueue no_return_queue_;
+  std::unique_ptr<ros::AsyncSpinner> no_return_spinner_;
+  std::mutex no_return_mutex_;
+  std::condition_variable no_return_arrived_;
+  std::deque<sensor_msgs::PointCloud2ConstPtr> no_return_;  // newest last, a few sweeps deep
+  std::size_t sweeps_without_no_return_ = 0;
   ros::Publisher odom_pub_, map_pub_, static_pub_, dynamic_pub_;
   std::vector<ros::ServiceServer> services_;
   std::size_t processed_sweeps_ = 0;

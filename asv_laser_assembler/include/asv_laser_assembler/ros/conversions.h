@@ -18,6 +18,9 @@ ScanView toScanView(const sensor_msgs::LaserScan& scan);
 /// PointCloud2 with float32 fields x y z intensity t_offset origin_x origin_y origin_z, stamped
 /// with the sweep's start time.
 sensor_msgs::PointCloud2Ptr toPointCloud2(const Sweep& sweep, const std::string& frame_id);
+/// The sweep's rays without return (Sweep::no_return) in the same layout and with the same
+/// stamp as toPointCloud2, published on /laser/sweep_no_return: map maintenance pairs the two.
+sensor_msgs::PointCloud2Ptr noReturnToPointCloud2(const Sweep& sweep, const std::string& frame_id);
 
 Eigen::Isometry3d toIsometry(const geometry_msgs::Transform& transform);
 

@@ -15,6 +15,10 @@ namespace asv_map_maintenance {
 
 /// Fills `sweep` (stamp from the header); returns false with `error` set on a malformed cloud.
 bool sweepFromCloud(const sensor_msgs::PointCloud2& cloud, Sweep* sweep, std::string* error);
+/// Fills sweep->no_return_ends/origins from a /laser/sweep_no_return cloud (x y z = where each
+/// beam leaves the laser's range, origin_x/y/z). False with `error` on a malformed cloud or one
+/// whose stamp differs from the sweep's (they must be the same sweep).
+bool addNoReturnFromCloud(const sensor_msgs::PointCloud2& cloud, Sweep* sweep, std::string* error);
 
 /// Map points (all, or `subset`) as x y z normal_x normal_y normal_z p_dynamic (FLOAT32) and
 /// observations (UINT32).
