@@ -9,25 +9,16 @@
 
 #include "analytic_scene.h"
 #include "assembler_pipeline.h"
+#include "stamped_transform.h"
 
 namespace {
 
 namespace la = asv_laser_assembler;
 
-geometry_msgs::TransformStamped transform(double stamp, const char* parent, const char* child,
-                                          const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
-  geometry_msgs::TransformStamped t;
-  t.header.stamp = ros::Time(stamp);
-  t.header.frame_id = parent;
-  t.child_frame_id = child;
-  t.transform.translation.x = p.x();
-  t.transform.translation.y = p.y();
-  t.transform.translation.z = p.z();
-  t.transform.rotation.w = q.w();
-  t.transform.rotation.x = q.x();
-  t.transform.rotation.y = q.y();
-  t.transform.rotation.z = q.z();
-  return t;
+geometry_msgs::TransformStamped transform(double stamp, const std::string& parent,
+                                          const std::string& child, const Eigen::Vector3d& p,
+                                          const Eigen::Quaterniond& q) {
+  return la::test::stampedTransform(ros::Time(stamp), parent, child, p, q);
 }
 
 void BM_PipelineScan1081(benchmark::State& state) {

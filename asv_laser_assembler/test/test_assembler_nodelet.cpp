@@ -20,6 +20,7 @@
 
 #include "analytic_scene.h"
 #include "asv_laser_assembler/geometry_fit.h"
+#include "stamped_transform.h"
 
 namespace asv_laser_assembler {
 namespace {
@@ -27,18 +28,7 @@ namespace {
 geometry_msgs::TransformStamped transform(const ros::Time& stamp, const std::string& parent,
                                           const std::string& child, const Eigen::Vector3d& p,
                                           const Eigen::Quaterniond& q) {
-  geometry_msgs::TransformStamped t;
-  t.header.stamp = stamp;
-  t.header.frame_id = parent;
-  t.child_frame_id = child;
-  t.transform.translation.x = p.x();
-  t.transform.translation.y = p.y();
-  t.transform.translation.z = p.z();
-  t.transform.rotation.w = q.w();
-  t.transform.rotation.x = q.x();
-  t.transform.rotation.y = q.y();
-  t.transform.rotation.z = q.z();
-  return t;
+  return test::stampedTransform(stamp, parent, child, p, q);
 }
 
 TEST(AssemblerNodelet, PublishesMotionCompensatedSweepsOnlyWhenSubscribed) {

@@ -17,6 +17,7 @@
 #include "analytic_scene.h"
 #include "assembler_pipeline.h"
 #include "asv_laser_assembler/geometry_fit.h"
+#include "stamped_transform.h"
 
 namespace asv_laser_assembler {
 namespace {
@@ -30,18 +31,7 @@ constexpr double kHour = 3600.0;          // [s]
 geometry_msgs::TransformStamped transform(double stamp, const std::string& parent,
                                           const std::string& child, const Eigen::Vector3d& p,
                                           const Eigen::Quaterniond& q) {
-  geometry_msgs::TransformStamped t;
-  t.header.stamp = ros::Time(stamp);
-  t.header.frame_id = parent;
-  t.child_frame_id = child;
-  t.transform.translation.x = p.x();
-  t.transform.translation.y = p.y();
-  t.transform.translation.z = p.z();
-  t.transform.rotation.w = q.w();
-  t.transform.rotation.x = q.x();
-  t.transform.rotation.y = q.y();
-  t.transform.rotation.z = q.z();
-  return t;
+  return test::stampedTransform(ros::Time(stamp), parent, child, p, q);
 }
 
 struct Event {

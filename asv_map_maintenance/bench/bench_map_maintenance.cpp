@@ -70,42 +70,37 @@ void BM_IcpSweepAgainstMap(benchmark::State& state) {
 }
 BENCHMARK(BM_IcpSweepAgainstMap)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
 
-void BM_DynamicUpdate1M(benchmark::State& state) {
+// One dynamic update of `readings` against the 1M-point map per iteration.
+void runDynamicUpdates(benchmark::State& state, const Sweep& readings) {
   const MapMaintenanceParams p;
   const auto map = syntheticMap(1000000, p);
-  Sweep s = sweep30k();
   DynamicProbabilityUpdater updater(p.dynamic);
   DynamicUpdateStats st;
   for (auto _ : state) {
-    st = updater.update(s, map.get());
+    st = updater.update(readings, map.get());
     benchmark::DoNotOptimize(map->pDynamic().data());
   }
   state.counters["map_points"] = static_cast<double>(map->size());
+  state.counters["readings"] = static_cast<double>(readings.points.size());
   state.counters["chunks"] = static_cast<double>(st.chunks);
   state.counters["updated"] = static_cast<double>(st.updated);
   // Memory per map point: all fields + k-d tree + the updater's per-point scratch.
   state.counters["bytes_per_point"] =
       static_cast<double>(map->memoryBytes() + updater.scratchBytes()) / map->size();
 }
+
+void BM_DynamicUpdate1M(benchmark::State& state) {
+  runDynamicUpdates(state, sweep30k());
+}
 BENCHMARK(BM_DynamicUpdate1M)->Unit(benchmark::kMillisecond);
 
 // The same sweep with its rays without return as readings, as MapMaintainer passes them
 // (dynamic.use_no_return_rays): the cost of the free-space evidence.
 void BM_DynamicUpdate1MWithRaysWithoutReturn(benchmark::State& state) {
-  const MapMaintenanceParams p;
-  const auto map = syntheticMap(1000000, p);
   const Sweep with_rays = sweep30k(true);
-  const std::size_t rays = with_rays.no_return_ends.size();
-  const Sweep s = withNoReturnReadings(with_rays, p.dynamic.no_return_range_m);
-  DynamicProbabilityUpdater updater(p.dynamic);
-  DynamicUpdateStats st;
-  for (auto _ : state) {
-    st = updater.update(s, map.get());
-    benchmark::DoNotOptimize(map->pDynamic().data());
-  }
-  state.counters["rays"] = static_cast<double>(rays);
-  state.counters["readings"] = static_cast<double>(s.points.size());
-  state.counters["updated"] = static_cast<double>(st.updated);
+  runDynamicUpdates(
+      state, withNoReturnReadings(with_rays, MapMaintenanceParams().dynamic.no_return_range_m));
+  state.counters["rays"] = static_cast<double>(with_rays.no_return_ends.size());
 }
 BENCHMARK(BM_DynamicUpdate1MWithRaysWithoutReturn)->Unit(benchmark::kMillisecond);
 
