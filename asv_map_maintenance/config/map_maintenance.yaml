@@ -91,6 +91,14 @@ map:
   change_voxel_m: 0.5           # [m] voxel of the session change report; default 0.5
   change_min_points: 10         # [-] smaller appeared/vanished clusters are not reported; default 10
 
+relocalization:                 # the first registrations of a session against an earlier session's map
+  enabled: true                 # search shifted priors while no registration of the session passed; default true
+  search_radius_m: 6.0          # [m] horizontal shifts of the prior tried, up to this far (GPS offsets of two sessions); default 6
+  grid_step_m: 1.5              # [m] between tried shifts, below icp.matcher.max_correspondence_distance_m; default 1.5
+  min_overlap_margin: 0.1       # [-] the best solution's overlap ratio must beat every distinct other's by this (else ambiguous); default 0.1
+  distinct_solution_m: 0.5      # [m] solutions further apart than this are distinct; default 0.5
+  retry_period_s: 10.0          # [s] sweep time between two searches while unlocalised; default 10
+
 frame:                          # stored with a saved map; a map of another frame/datum is refused
   frame_id: map                 # default map
   datum_latitude_deg: 47.32023  # [deg] WGS84; default 47.32023 (docs/conventions.md)

@@ -49,6 +49,8 @@ void MapMaintainer::reset() {
   correction_.setIdentity();
   last_stamp_s_ = -1e300;
   session_counted_ = false;
+  localized_ = true;  // an empty map is built at the priors of this session
+  last_relocalization_s_ = -1e300;
 }
 
 void MapMaintainer::correctPose(const Eigen::Isometry3d& pose,
@@ -70,6 +72,65 @@ void MapMaintainer::loadMap(const std::string& path) {
   map_ = std::move(loaded);
   session_counted_ = false;
   last_stamp_s_ = -1e300;  // a new session may replay older recordings
+  localized_ = map_->size() == 0;
+  last_relocalization_s_ = -1e300;
+}
+
+bool MapMaintainer::relocalize(const std::vector<Eigen::Vector3f>& points,
+                               const Eigen::Isometry3d& guess, const Eigen::Isometry3d& prior_pose,
+                               RegistrationResult* found, std::string* why) {
+  const RelocalizationParams& r = params_.relocalization;
+  const int steps = static_cast<int>(std::floor(r.search_radius_m / r.grid_step_m + 1e-9));
+  // Every tried place: an accepted one must also fit better than all the others, including those
+  // rejected (a place that fits best but is unconstrained, next to an alias that passes).
+  std::vector<RegistrationResult, Eigen::aligned_allocator<RegistrationResult>> tried_results;
+  std::size_t tried = 0;
+  for (int i = -steps; i <= steps; ++i) {
+    for (int j = -steps; j <= steps; ++j) {
+      const Eigen::Vector3d shift(i * r.grid_step_m, j * r.grid_step_m, 0.0);
+      if ((i == 0 && j == 0) || shift.norm() > r.search_radius_m + 1e-9) continue;  // 0: tried
+      const Eigen::Isometry3d shifted = Eigen::Translation3d(shift) * guess;
+      ++tried;
+      tried_results.push_back(
+          icp_.registerPoints(points, *map_, shifted, (shifted * prior_pose).translation()));
+    }
+  }
+  const auto place = [&](const RegistrationResult& x) {
+    return Eigen::Vector3d((x.transform * prior_pose).translation());
+  };
+  std::size_t best = tried_results.size();
+  for (std::size_t k = 0; k < tried_results.size(); ++k) {
+    const RegistrationResult& x = tried_results[k];
+    if (!x.accepted) continue;
+    const bool first = best == tried_results.size();
+    const bool more = !first && x.overlap_ratio > tried_results[best].overlap_ratio;
+    const bool tie = !first && x.overlap_ratio == tried_results[best].overlap_ratio &&
+                     x.residual_rms_m < tried_results[best].residual_rms_m;
+    if (first || more || tie) best = k;
+  }
+  if (best == tried_results.size()) {
+    ++counters_.relocalizations_failed;
+    *why = "none of " + std::to_string(tried) + " priors shifted by up to " +
+           std::to_string(r.search_radius_m) + " m registers";
+    return false;
+  }
+  const RegistrationResult& chosen = tried_results[best];
+  for (const RegistrationResult& other : tried_results) {
+    // ICP's solution even when rejected (`solution`), the place it slid to from its shift.
+    const Eigen::Vector3d other_place((other.solution * prior_pose).translation());
+    const double apart_m = (other_place - place(chosen)).norm();
+    if (apart_m <= r.distinct_solution_m) continue;  // the same place, reached from another shift
+    if (other.overlap_ratio > chosen.overlap_ratio - r.min_overlap_margin) {
+      ++counters_.relocalizations_ambiguous;
+      *why = "ambiguous: places " + std::to_string(apart_m) + " m apart fit with overlap " +
+             std::to_string(chosen.overlap_ratio) + " and " + std::to_string(other.overlap_ratio) +
+             (other.accepted ? "" : " (rejected there)");
+      return false;
+    }
+  }
+  ++counters_.relocalizations;
+  *found = chosen;
+  return true;
 }
 
 SweepOutcome MapMaintainer::processSweep(Sweep sweep, const Eigen::Isometry3d& prior_pose) {
@@ -124,6 +185,21 @@ SweepOutcome MapMaintainer::processSweep(Sweep sweep, const Eigen::Isometry3d& p
   const Eigen::Isometry3d guess = correction_;
   out.registration =
       icp_.registerPoints(sweep.points, *map_, guess, (guess * prior_pose).translation());
+  const RelocalizationParams& reloc = params_.relocalization;
+  if (!out.registration.accepted && !localized_ && reloc.enabled &&
+      sweep.stamp_s - last_relocalization_s_ >= reloc.retry_period_s) {
+    // The session's GPS offsets are not the map's: look for the place around the prior.
+    last_relocalization_s_ = sweep.stamp_s;
+    RegistrationResult relocalized;
+    std::string why;
+    if (relocalize(sweep.points, guess, prior_pose, &relocalized, &why)) {
+      out.registration = relocalized;
+      out.relocalized = true;
+    } else {
+      out.registration.reason += "; relocalization: " + why;
+    }
+  }
+  if (out.registration.accepted) localized_ = true;
   if (!out.registration.accepted) {
     ++counters_.registrations_rejected;
     out.corrected_pose = guess * prior_pose;

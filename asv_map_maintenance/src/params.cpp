@@ -85,6 +85,17 @@ MapMaintenanceParams readParams(asv_common::StrictConfig* c, const std::string& 
                 "must not be below static_probability_threshold");
   }
 
+  auto& r = p.relocalization;
+  r.enabled = c->getBool(k("relocalization.enabled"));
+  r.search_radius_m = c->getDouble(k("relocalization.search_radius_m"), 0.0, 100.0);
+  r.grid_step_m = c->getDouble(k("relocalization.grid_step_m"), 0.1, 100.0);
+  r.min_overlap_margin = c->getDouble(k("relocalization.min_overlap_margin"), 0.0, 1.0);
+  r.distinct_solution_m = c->getDouble(k("relocalization.distinct_solution_m"), 0.01, 100.0);
+  r.retry_period_s = c->getDouble(k("relocalization.retry_period_s"), 0.0, 1e6);
+  if (r.search_radius_m / r.grid_step_m > 20.0)
+    c->addError(k("relocalization.grid_step_m"),
+                "more than 20 steps per side of the search (over 1600 registrations per search)");
+
   auto& f = p.frame;
   f.frame_id = c->getString(k("frame.frame_id"));
   f.datum_latitude_deg = c->getDouble(k("frame.datum_latitude_deg"), -90.0, 90.0);

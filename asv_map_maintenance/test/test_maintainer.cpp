@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 using namespace asv_map_maintenance;
@@ -220,6 +221,101 @@ TEST(MapMaintainer, RaysWithoutReturnAreSanitisedAndCheckedForSize) {
   EXPECT_EQ(s.no_return_origins.size(), 1u);
   s.no_return_origins.clear();
   EXPECT_THROW(sanitizeSweep(&s, 0.1, 80.0), std::invalid_argument);
+}
+
+// A session months later: its GPS offsets are not the map's, so its prior is 4.3 m off, beyond
+// ICP's 2 m correspondence distance and bound. The search over shifted priors finds the place;
+// after that the correction carries the offset and the next sweep registers directly.
+TEST(MapMaintainer, RelocalizesASessionWhosePriorIsMetresOff) {
+  MapMaintenanceParams p;
+  const std::string path = ::testing::TempDir() + "asv_relocalization_map.pcd";
+  {
+    MapMaintainer first(p);
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Isometry3d truth = pose(0.05 * k, {1.0 * k, 0.5 * k, 0});
+      ASSERT_TRUE(first.processSweep(assembledSweep(truth, truth, 1.0 + k, k), truth).processed);
+    }
+    first.saveMap(path);
+  }
+  const Eigen::Vector3d offset(3.7, -2.2, 0.1);  // [m] this session's GPS offset against the map
+  for (const bool enabled : {true, false}) {
+    MapMaintenanceParams q = p;
+    q.relocalization.enabled = enabled;
+    MapMaintainer mm(q);
+    mm.loadMap(path);
+    EXPECT_TRUE(mm.relocalizing());
+    const Eigen::Isometry3d truth = pose(0.1, {1.5, 0.8, 0});
+    const Eigen::Isometry3d prior = pose(0.1, truth.translation() + offset);
+    const SweepOutcome out = mm.processSweep(assembledSweep(truth, prior, 1e7, 50), prior);
+    ASSERT_TRUE(out.processed) << out.error;
+    const double err_m = (out.corrected_pose.translation() - truth.translation()).norm();
+    std::printf("[relocalization %s] accepted %d, relocalized %d, pose error %.3f m; %s\n",
+                enabled ? "on" : "off", out.registration.accepted, out.relocalized, err_m,
+                out.registration.reason.c_str());
+    if (!enabled) {
+      EXPECT_FALSE(out.registration.accepted);  // the prior is kept: 4.3 m off
+      EXPECT_TRUE(mm.relocalizing());
+      continue;
+    }
+    ASSERT_TRUE(out.registration.accepted) << out.registration.reason;
+    EXPECT_TRUE(out.relocalized);
+    EXPECT_LT(err_m, 0.03);
+    EXPECT_FALSE(mm.relocalizing());
+    EXPECT_EQ(mm.counters().relocalizations, 1u);
+    // Same offset on the next sweep: the correction carries it, no search.
+    const Eigen::Isometry3d truth2 = pose(0.12, {2.5, 1.1, 0});
+    const Eigen::Isometry3d prior2 = pose(0.12, truth2.translation() + offset);
+    const SweepOutcome next = mm.processSweep(assembledSweep(truth2, prior2, 1e7 + 2, 51), prior2);
+    ASSERT_TRUE(next.registration.accepted) << next.registration.reason;
+    EXPECT_FALSE(next.relocalized);
+    EXPECT_LT((next.corrected_pose.translation() - truth2.translation()).norm(), 0.03);
+  }
+  std::remove(path.c_str());
+}
+
+// A row of identical posts 8 m apart (longer than the laser's reach), the prior 4 m off: the posts
+// on either side fit alike.
+// The search refuses rather than pick one, and the prior is kept.
+TEST(MapMaintainer, RelocalizationRefusesAnAmbiguousPlace) {
+  asv_test::Scene posts;
+  posts.ground_half_extent_m = 1000.f;  // no edge of the ground in view to tell the places apart
+  for (int i = -8; i <= 8; ++i) {
+    const float x = 8.f * static_cast<float>(i);
+    posts.boxes.push_back({{x - 0.15f, 6.f, 0.f}, {x + 0.15f, 6.3f, 2.f}});
+    posts.boxes.push_back({{x - 0.15f, -6.3f, 0.f}, {x + 0.15f, -6.f, 2.f}});
+  }
+  asv_test::ScanPattern pattern;
+  pattern.azimuth_step_rad = 0.005f;
+  pattern.elevation_step_rad = 0.005f;
+  const auto sweepAt = [&](const Eigen::Vector3d& truth, const Eigen::Vector3d& prior, double t) {
+    const Eigen::Vector3f o = (truth + Eigen::Vector3d(0, 0, 1.5)).cast<float>();
+    asv_map_maintenance::Sweep s = asv_test::castSweep(posts, o, o, pattern, t);
+    Eigen::Isometry3d shift = Eigen::Isometry3d::Identity();
+    shift.translation() = prior - truth;
+    asv_test::transformSweep(shift, &s);
+    return s;
+  };
+  MapMaintenanceParams p;
+  const std::string path = ::testing::TempDir() + "asv_relocalization_posts.pcd";
+  {
+    MapMaintainer first(p);
+    const Eigen::Isometry3d at_origin = Eigen::Isometry3d::Identity();
+    ASSERT_TRUE(first.processSweep(sweepAt({0, 0, 0}, {0, 0, 0}, 1.0), at_origin).processed);
+    first.saveMap(path);
+  }
+  MapMaintainer mm(p);
+  mm.loadMap(path);
+  const Eigen::Vector3d truth(0.5, 0.0, 0.0), prior(4.5, 0.0, 0.0);
+  const SweepOutcome out = mm.processSweep(sweepAt(truth, prior, 1e7), pose(0.0, prior));
+  ASSERT_TRUE(out.processed) << out.error;
+  std::printf("[relocalization posts] accepted %d; %s; ambiguous %zu\n", out.registration.accepted,
+              out.registration.reason.c_str(), mm.counters().relocalizations_ambiguous);
+  EXPECT_FALSE(out.registration.accepted);
+  EXPECT_EQ(mm.counters().relocalizations_ambiguous, 1u);
+  EXPECT_NE(out.registration.reason.find("ambiguous"), std::string::npos);
+  EXPECT_TRUE(mm.relocalizing());
+  EXPECT_LT((out.corrected_pose.translation() - prior).norm(), 1e-9);  // the prior is kept
+  std::remove(path.c_str());
 }
 
 TEST(PointMap, SearchStructureKeptUntilEnoughChangeAndSizeBounded) {

@@ -35,6 +35,7 @@ struct SweepOutcome {
   bool index_rebuilt = false;
   bool extended_unregistered = false;  // rejected for low overlap, merged at the prior pose
   std::size_t no_return_rays = 0;      // rays without return used by the dynamic update
+  bool relocalized = false;  // accepted by the search over shifted priors (RelocalizationParams)
   /// Pose of base_link in map: registration correction applied to the prior (prior if rejected).
   Eigen::Isometry3d corrected_pose = Eigen::Isometry3d::Identity();
 };
@@ -44,6 +45,9 @@ struct MaintainerCounters {
   std::size_t refused_sweeps = 0;  // bad stamps, empty or malformed sweeps
   std::size_t registrations_accepted = 0;
   std::size_t registrations_rejected = 0;
+  std::size_t relocalizations = 0;            // searches that found the place
+  std::size_t relocalizations_ambiguous = 0;  // searches refused: several places fit alike
+  std::size_t relocalizations_failed = 0;     // searches in which no shifted prior registered
 };
 
 class MapMaintainer {
@@ -66,8 +70,11 @@ class MapMaintainer {
   /// Atomic save; the map file and the in-memory map stay consistent (throws MapIoError).
   void saveMap(const std::string& path) const;
   /// Replaces the map only if the file is valid and of this frame/datum (throws MapIoError and
-  /// leaves the current map untouched otherwise). The loaded map counts one more session.
+  /// leaves the current map untouched otherwise). The loaded map counts one more session, and
+  /// until a sweep registers against it the prior may be metres off: see RelocalizationParams.
   void loadMap(const std::string& path);
+  /// No sweep of this session has registered against a map from an earlier one yet.
+  bool relocalizing() const { return !localized_; }
 
   const PointMap& map() const { return *map_; }
   PointMap& mapMutable() { return *map_; }
@@ -83,6 +90,12 @@ class MapMaintainer {
   Eigen::Isometry3d correction_ = Eigen::Isometry3d::Identity();
   double last_stamp_s_ = -1e300;
   bool session_counted_ = false;
+  bool localized_ = true;  // false from loadMap until a registration passes
+  double last_relocalization_s_ = -1e300;
+  /// Registers `points` from a grid of horizontal shifts of `guess`; true with the one
+  /// unambiguous best solution, else false with the reason.
+  bool relocalize(const std::vector<Eigen::Vector3f>& points, const Eigen::Isometry3d& guess,
+                  const Eigen::Isometry3d& prior_pose, RegistrationResult* found, std::string* why);
   MaintainerCounters counters_;
 };
 

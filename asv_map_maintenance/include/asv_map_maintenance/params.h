@@ -118,12 +118,26 @@ struct NodeParams {
 /// Reads the "ros" section (under `prefix`); errors are collected in `config`.
 NodeParams readNodeParams(asv_common::StrictConfig* config, const std::string& prefix = "");
 
+/// Relocalisation against a map from an earlier session: its GPS offsets were others, so the
+/// first prior of a session can be metres off, beyond ICP's correspondence distance and bound.
+struct RelocalizationParams {
+  bool enabled = true;
+  double search_radius_m = 6.0;  // [m] horizontal shifts of the prior tried, up to this far
+  double grid_step_m = 1.5;      // [m] between tried shifts (below ICP's correspondence distance)
+  // [-] the best solution's overlap ratio must exceed that of every other distinct solution by
+  //     this much, else the place is ambiguous (a row of posts) and nothing is accepted
+  double min_overlap_margin = 0.1;
+  double distinct_solution_m = 0.5;  // [m] solutions further apart than this are distinct
+  double retry_period_s = 10.0;      // [s] sweep time between two searches while unlocalised
+};
+
 struct MapMaintenanceParams {
   ReadingFilterParams reading_filters;
   MapFilterParams map_filters;
   IcpParams icp;
   DynamicParams dynamic;
   MapParams map;
+  RelocalizationParams relocalization;
   MapFrameParams frame;
 };
 
