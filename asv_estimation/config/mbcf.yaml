@@ -52,6 +52,16 @@ environment_force:                  # slowly varying wind/current/wave-drift for
   enabled: true                     # false = the paper's filter exactly (default true)
   random_walk_n_per_sqrt_s: 0.5     # [N/sqrt(s)] random walk of each north/east component (default 0.5)
   initial_std_n: 20.0               # [N] prior std of each component (default 20)
+damping_error:                      # error dD of Table 1's surge/sway damping D_x, D_y (quadratic hull drag, leeway), random walks
+  enabled: true                     # false = the filter without these states exactly (default true)
+  initial_std_kgps: [40.0, 500.0]   # [kg/s] prior std of dD_x, dD_y, half of Table 1's D_x, D_y (default [40, 500])
+  random_walk_kgps_per_sqrt_s: [0.2, 2.0]  # [kg/s/sqrt(s)] how fast the linear-equivalent damping may change with speed or load (default [0.2, 2])
+  min_damping_fraction: 0.1         # [-] D + dD is kept at least this fraction of D (default 0.1)
+gps_offset:                         # slowly varying GPS error (geometry, ionosphere, multipath), Gauss-Markov state per NED axis
+  enabled: true                     # false = the filter without this state exactly (default true)
+  horizontal_std_m: 1.5             # [m] stationary std of the north/east offset (default 1.5)
+  vertical_std_m: 3.0               # [m] stationary std of the down offset (default 3.0)
+  time_constant_s: 300.0            # [s] correlation time (default 300)
 # World frame of the GPS conversion and ROS outputs (read by the ROS wrapper)
 world_frame:
   type: local_enu                   # local_enu | lv95 (Swiss EPSG:2056, as in the paper) | utm (default local_enu)

@@ -2,6 +2,7 @@
 
 #include "asv_estimation/so3.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -83,8 +84,10 @@ Mb3dFilter::StateVector Mb3dFilter::derivative(const StateVector& x, const Vecto
   const Vector3d restoring_moment(m.restoring_roll * roll, m.restoring_pitch * pitch, 0.0);
   const Vector3d environment_frd = rotationFromEuler(roll, pitch, yaw).transpose() *
                                    Vector3d(x(kEnvForce), x(kEnvForce + 1), 0.0);
+  const Vector3d linear_damping =
+      m.damping.head<3>() + Vector3d(x(kDampingError), x(kDampingError + 1), 0.0);
   xdot.segment<3>(kLinVel) = (tau.head<3>() + environment_frd - m.mass_kg * w.cross(v) -
-                              m.damping.head<3>().cwiseProduct(v) - restoring_force) /
+                              linear_damping.cwiseProduct(v) - restoring_force) /
                              m.mass_kg;
   xdot.segment<3>(kAngVel) =
       (tau.tail<3>() - w.cross(inertia_w) - m.damping.tail<3>().cwiseProduct(w) - restoring_moment)
@@ -111,8 +114,11 @@ Mb3dFilter::Covariance Mb3dFilter::derivativeJacobian(const StateVector& x,
   a.block<3, 2>(kLinVel, kEnvForce) =
       rotationFromEuler(roll, pitch, yaw).transpose().leftCols<2>() / m.mass_kg;
   // d(-w x v)/dv = -[w]x, d(-w x v)/dw = [v]x.
-  a.block<3, 3>(kLinVel, kLinVel) =
-      -skew(w) - Matrix3d(m.damping.head<3>().asDiagonal()) / m.mass_kg;
+  const Vector3d linear_damping =
+      m.damping.head<3>() + Vector3d(x(kDampingError), x(kDampingError + 1), 0.0);
+  a.block<3, 3>(kLinVel, kLinVel) = -skew(w) - Matrix3d(linear_damping.asDiagonal()) / m.mass_kg;
+  a(kLinVel, kDampingError) = -v.x() / m.mass_kg;
+  a(kLinVel + 1, kDampingError + 1) = -v.y() / m.mass_kg;
   a.block<3, 3>(kLinVel, kAngVel) = skew(v);
   a(kAngVel, kEuler) = -m.restoring_roll / m.inertia_kgm2.x();
   a(kAngVel + 1, kEuler + 1) = -m.restoring_pitch / m.inertia_kgm2.y();
@@ -124,13 +130,15 @@ Mb3dFilter::Covariance Mb3dFilter::derivativeJacobian(const StateVector& x,
 
 Vector3d Mb3dFilter::predictGps(const StateVector& x, const Vector3d& lever_frd) {
   return x.segment<3>(kPos) +
-         rotationFromEuler(x(kEuler), x(kEuler + 1), x(kEuler + 2)) * lever_frd;
+         rotationFromEuler(x(kEuler), x(kEuler + 1), x(kEuler + 2)) * lever_frd +
+         x.segment<3>(kGpsOffset);
 }
 
 Eigen::Matrix<double, 3, Mb3dFilter::kDim> Mb3dFilter::gpsJacobian(const StateVector& x,
                                                                    const Vector3d& lever_frd) {
   Eigen::Matrix<double, 3, kDim> h = Eigen::Matrix<double, 3, kDim>::Zero();
   h.block<3, 3>(0, kPos).setIdentity();
+  h.block<3, 3>(0, kGpsOffset).setIdentity();
   h.block<3, 3>(0, kEuler) =
       rotatedVectorEulerJacobian(x(kEuler), x(kEuler + 1), x(kEuler + 2), lever_frd);
   return h;
@@ -156,8 +164,14 @@ Eigen::Matrix<double, 1, Mb3dFilter::kDim> Mb3dFilter::headingJacobian() {
 void Mb3dFilter::step(double dt) {
   const BoatModelParams& m = params_.model;
   const Vector6d tau = thrust_.at(time_);
-  const Covariance f = Covariance::Identity() + dt * derivativeJacobian(x_, m);
+  Covariance f = Covariance::Identity() + dt * derivativeJacobian(x_, m);
   x_ += dt * derivative(x_, tau, m);
+  const GpsOffsetParams& offset = params_.gps_offset;
+  const double offset_decay = offset.enabled ? std::exp(-dt / offset.time_constant_s) : 1.0;
+  if (offset.enabled) {  // exact discretization of b_dot = -b / tau
+    x_.segment<3>(kGpsOffset) *= offset_decay;
+    f.block<3, 3>(kGpsOffset, kGpsOffset) = offset_decay * Matrix3d::Identity();
+  }
   x_(kEuler + 2) = wrapAngle(x_(kEuler + 2));
   covariance_ = f * covariance_ * f.transpose();
   // tau_e as white force/torque noise, gyro bias as a random walk.
@@ -172,6 +186,17 @@ void Mb3dFilter::step(double dt) {
   if (env.enabled)
     covariance_.diagonal().segment<2>(kEnvForce).array() +=
         env.random_walk_n_per_sqrt_s * env.random_walk_n_per_sqrt_s * dt;
+  const DampingErrorParams& damping = params_.damping_error;
+  if (damping.enabled)
+    covariance_.diagonal().segment<2>(kDampingError) +=
+        damping.random_walk_kgps_per_sqrt_s.cwiseProduct(damping.random_walk_kgps_per_sqrt_s) * dt;
+  if (offset.enabled) {
+    const double keep = 1.0 - offset_decay * offset_decay;
+    covariance_.diagonal().segment<2>(kGpsOffset).array() +=
+        offset.horizontal_std_m * offset.horizontal_std_m * keep;
+    covariance_(kGpsOffset + 2, kGpsOffset + 2) +=
+        offset.vertical_std_m * offset.vertical_std_m * keep;
+  }
   covariance_ = 0.5 * (covariance_ + covariance_.transpose());
   time_ += dt;
 }
@@ -197,10 +222,18 @@ void Mb3dFilter::applyUpdate(const Eigen::Matrix<double, N, 1>& innovation,
   const Eigen::Matrix<double, kDim, N> k = pht * s.inverse();
   x_ += k * innovation;
   x_(kEuler + 2) = wrapAngle(x_(kEuler + 2));
+  clampDampingError();
   // Joseph form (I - KH) P (I - KH)^T + K R K^T, expanded into rank-N terms: exact for any
   // gain and O(n^2 N) instead of O(n^3).
   covariance_ += -k * pht.transpose() - pht * k.transpose() + (k * s) * k.transpose();
   covariance_ = 0.5 * (covariance_ + covariance_.transpose());
+}
+
+void Mb3dFilter::clampDampingError() {
+  const double keep = params_.damping_error.min_damping_fraction;
+  for (int axis = 0; axis < 2; ++axis)
+    x_(kDampingError + axis) =
+        std::max(x_(kDampingError + axis), -(1.0 - keep) * params_.model.damping(axis));
 }
 
 void Mb3dFilter::tryInitialize(double stamp) {
@@ -219,13 +252,24 @@ void Mb3dFilter::tryInitialize(double stamp) {
   const Mb3dParams& q = params_;
   // Disabled: zero prior and no random walk keep the force at zero, the paper's model.
   const double force_std = q.environment_force.enabled ? q.environment_force.initial_std_n : 0.0;
+  const Eigen::Vector2d damping_std =
+      q.damping_error.enabled ? q.damping_error.initial_std_kgps : Eigen::Vector2d::Zero();
+  // Horizontal, vertical; the first fix carries the offset too.
+  const Eigen::Vector2d offset_std =
+      q.gps_offset.enabled
+          ? Eigen::Vector2d(q.gps_offset.horizontal_std_m, q.gps_offset.vertical_std_m)
+          : Eigen::Vector2d::Zero();
   const Covariance p = initialCovariance<kDim>({{kPos, 3, q.initial_position_std_m},
                                                 {kEuler, 2, q.initial_roll_pitch_std_rad},
                                                 {kEuler + 2, 1, q.initial_yaw_std_rad},
                                                 {kLinVel, 3, q.initial_velocity_std_mps},
                                                 {kAngVel, 3, q.initial_angular_rate_std_radps},
                                                 {kBias, 3, q.initial_gyro_bias_std_radps},
-                                                {kEnvForce, 2, force_std}});
+                                                {kEnvForce, 2, force_std},
+                                                {kDampingError, 1, damping_std.x()},
+                                                {kDampingError + 1, 1, damping_std.y()},
+                                                {kGpsOffset, 2, offset_std.x()},
+                                                {kGpsOffset + 2, 1, offset_std.y()}});
   initialize(stamp, x, p);
 }
 

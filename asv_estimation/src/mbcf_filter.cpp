@@ -10,6 +10,12 @@ namespace asv_estimation {
 namespace {
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
+
+/// Table 1's D_x, D_y, D_z plus the damping-error states (surge, sway) [kg/s].
+Vector3d linearDamping(const MbcfFilter::StateVector& y, const BoatModelParams& m) {
+  return m.damping.head<3>() +
+         Vector3d(y(MbcfFilter::kDampingError), y(MbcfFilter::kDampingError + 1), 0.0);
+}
 }  // namespace
 
 MbcfFilter::MbcfFilter(const MbcfParams& params)
@@ -44,28 +50,32 @@ MbcfFilter::StateVector MbcfFilter::derivative(const StateVector& y, const Matri
   const Vector3d restoring(0.0, 0.0, m.restoring_z * (y(kPos + 2) - m.equilibrium_down_m));
   const Vector3d environment_frd = r.transpose() * Vector3d(y(kEnvForce), y(kEnvForce + 1), 0.0);
   ydot.segment<3>(kVel) = (force + environment_frd - m.mass_kg * omega.cross(v) -
-                           m.damping.head<3>().cwiseProduct(v) - restoring) /
+                           linearDamping(y, m).cwiseProduct(v) - restoring) /
                           m.mass_kg;
   return ydot;
 }
 
-MbcfFilter::Covariance MbcfFilter::derivativeJacobian(const Matrix3d& r, const Vector3d& omega,
+MbcfFilter::Covariance MbcfFilter::derivativeJacobian(const StateVector& y, const Matrix3d& r,
+                                                      const Vector3d& omega,
                                                       const BoatModelParams& m) {
   Covariance a = Covariance::Zero();
   a.block<3, 3>(kPos, kVel) = r;
   a(kVel + 2, kPos + 2) = -m.restoring_z / m.mass_kg;
-  a.block<3, 3>(kVel, kVel) = -skew(omega) - Matrix3d(m.damping.head<3>().asDiagonal()) / m.mass_kg;
+  a.block<3, 3>(kVel, kVel) = -skew(omega) - Matrix3d(linearDamping(y, m).asDiagonal()) / m.mass_kg;
   a.block<3, 2>(kVel, kEnvForce) = r.transpose().leftCols<2>() / m.mass_kg;
+  a(kVel, kDampingError) = -y(kVel) / m.mass_kg;
+  a(kVel + 1, kDampingError + 1) = -y(kVel + 1) / m.mass_kg;
   return a;
 }
 
 Vector3d MbcfFilter::predictGps(const StateVector& y, const Matrix3d& r, const Vector3d& lever) {
-  return y.segment<3>(kPos) + r * lever;
+  return y.segment<3>(kPos) + r * lever + y.segment<3>(kGpsOffset);
 }
 
 Eigen::Matrix<double, 3, MbcfFilter::kDim> MbcfFilter::gpsJacobian() {
   Eigen::Matrix<double, 3, kDim> h = Eigen::Matrix<double, 3, kDim>::Zero();
   h.block<3, 3>(0, kPos).setIdentity();
+  h.block<3, 3>(0, kGpsOffset).setIdentity();
   return h;
 }
 
@@ -80,7 +90,7 @@ Vector3d MbcfFilter::modelAcceleration(const StateVector& y, const Matrix3d& r,
   // buoyancy that is not balancing gravity (the restoring force G_z eta_z).
   const Vector3d restoring(0.0, 0.0, m.restoring_z * (y(kPos + 2) - m.equilibrium_down_m));
   const Vector3d environment_frd = r.transpose() * Vector3d(y(kEnvForce), y(kEnvForce + 1), 0.0);
-  return (force + environment_frd - m.damping.head<3>().cwiseProduct(y.segment<3>(kVel)) -
+  return (force + environment_frd - linearDamping(y, m).cwiseProduct(y.segment<3>(kVel)) -
           restoring) /
          m.mass_kg;
 }
@@ -89,8 +99,14 @@ void MbcfFilter::step(double dt) {
   const BoatModelParams& m = params_.model;
   const Matrix3d r = attitude_.toRotationMatrix();
   const Vector3d force = thrust_.at(time_).head<3>();
-  const Covariance f = Covariance::Identity() + dt * derivativeJacobian(r, omega_, m);
+  Covariance f = Covariance::Identity() + dt * derivativeJacobian(y_, r, omega_, m);
   y_ += dt * derivative(y_, r, omega_, force, m);
+  const GpsOffsetParams& offset = params_.gps_offset;
+  const double offset_decay = offset.enabled ? std::exp(-dt / offset.time_constant_s) : 1.0;
+  if (offset.enabled) {  // exact discretization of b_dot = -b / tau
+    y_.segment<3>(kGpsOffset) *= offset_decay;
+    f.block<3, 3>(kGpsOffset, kGpsOffset) = offset_decay * Matrix3d::Identity();
+  }
   covariance_ = f * covariance_ * f.transpose();
   covariance_.diagonal().segment<3>(kVel).array() +=
       m.force_noise_density * m.force_noise_density * dt / (m.mass_kg * m.mass_kg);
@@ -98,6 +114,17 @@ void MbcfFilter::step(double dt) {
   if (env.enabled)
     covariance_.diagonal().segment<2>(kEnvForce).array() +=
         env.random_walk_n_per_sqrt_s * env.random_walk_n_per_sqrt_s * dt;
+  const DampingErrorParams& damping = params_.damping_error;
+  if (damping.enabled)
+    covariance_.diagonal().segment<2>(kDampingError) +=
+        damping.random_walk_kgps_per_sqrt_s.cwiseProduct(damping.random_walk_kgps_per_sqrt_s) * dt;
+  if (offset.enabled) {
+    const double keep = 1.0 - offset_decay * offset_decay;
+    covariance_.diagonal().segment<2>(kGpsOffset).array() +=
+        offset.horizontal_std_m * offset.horizontal_std_m * keep;
+    covariance_(kGpsOffset + 2, kGpsOffset + 2) +=
+        offset.vertical_std_m * offset.vertical_std_m * keep;
+  }
   covariance_ = 0.5 * (covariance_ + covariance_.transpose());
   time_ += dt;
 }
@@ -106,6 +133,13 @@ void MbcfFilter::predictTo(double stamp) {
   const double dt_fixed = params_.model.integration_dt_s;
   while (stamp - time_ > 1e-9) step(std::min(dt_fixed, stamp - time_));
   time_ = std::max(time_, stamp);
+}
+
+void MbcfFilter::clampDampingError() {
+  const double keep = params_.damping_error.min_damping_fraction;
+  for (int axis = 0; axis < 2; ++axis)
+    y_(kDampingError + axis) =
+        std::max(y_(kDampingError + axis), -(1.0 - keep) * params_.model.damping(axis));
 }
 
 void MbcfFilter::applyCorrection(const Vector3d& omega_c, double hold_s) {
@@ -126,10 +160,18 @@ void MbcfFilter::tryInitialize(double stamp) {
   y.segment<3>(kPos) = init_gps_.antenna_position_ned - r * frontend_.gps_lever_arm_frd;
   // Disabled: zero prior and no random walk keep the force at zero, the paper's model.
   const EnvironmentForceParams& env = params_.environment_force;
+  const DampingErrorParams& damping = params_.damping_error;
+  const GpsOffsetParams& offset = params_.gps_offset;
+  const Eigen::Vector2d damping_std =
+      damping.enabled ? damping.initial_std_kgps : Eigen::Vector2d::Zero();
   const Covariance p =
       initialCovariance<kDim>({{kPos, 3, params_.initial_position_std_m},
                                {kVel, 3, params_.initial_velocity_std_mps},
-                               {kEnvForce, 2, env.enabled ? env.initial_std_n : 0.0}});
+                               {kEnvForce, 2, env.enabled ? env.initial_std_n : 0.0},
+                               {kDampingError, 1, damping_std.x()},
+                               {kDampingError + 1, 1, damping_std.y()},
+                               {kGpsOffset, 2, offset.enabled ? offset.horizontal_std_m : 0.0},
+                               {kGpsOffset + 2, 1, offset.enabled ? offset.vertical_std_m : 0.0}});
   initialize(stamp, Eigen::Quaterniond(r), Vector3d::Zero(), y, p);
 }
 
@@ -254,6 +296,7 @@ void MbcfFilter::processGps(const GpsSample& gps) {
   const Eigen::Matrix<double, kDim, 3> pht = covariance_ * h.transpose();
   const Eigen::Matrix<double, kDim, 3> k = pht * s.inverse();
   y_ += k * innovation;
+  clampDampingError();
   // Joseph form expanded into rank-3 terms (see IcFilter::applyUpdate).
   covariance_ += -k * pht.transpose() - pht * k.transpose() + (k * s) * k.transpose();
   covariance_ = 0.5 * (covariance_ + covariance_.transpose());

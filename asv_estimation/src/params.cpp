@@ -114,6 +114,8 @@ Mb3dParams loadMb3dParams(asv_common::StrictConfig& c) {
   p.initial_yaw_std_rad = c.getDouble("initial.yaw_std_rad", 1e-4, M_PI);
   p.initial_gyro_bias_std_radps = c.getDouble("initial.gyro_bias_std_radps", 1e-6, 1.0);
   p.environment_force = loadEnvironmentForceParams(c);
+  p.damping_error = loadDampingErrorParams(c);
+  p.gps_offset = loadGpsOffsetParams(c);
   return p;
 }
 
@@ -122,6 +124,28 @@ EnvironmentForceParams loadEnvironmentForceParams(asv_common::StrictConfig& c) {
   p.enabled = c.getBool("environment_force.enabled");
   p.random_walk_n_per_sqrt_s = c.getDouble("environment_force.random_walk_n_per_sqrt_s", 0.0, 1e3);
   p.initial_std_n = c.getDouble("environment_force.initial_std_n", 1e-3, 1e4);
+  return p;
+}
+
+DampingErrorParams loadDampingErrorParams(asv_common::StrictConfig& c) {
+  DampingErrorParams p;
+  p.enabled = c.getBool("damping_error.enabled");
+  const std::vector<double> initial =
+      c.getDoubleVector("damping_error.initial_std_kgps", 2, 1e-3, 1e5);
+  if (initial.size() == 2) p.initial_std_kgps = Eigen::Vector2d(initial[0], initial[1]);
+  const std::vector<double> walk =
+      c.getDoubleVector("damping_error.random_walk_kgps_per_sqrt_s", 2, 0.0, 1e4);
+  if (walk.size() == 2) p.random_walk_kgps_per_sqrt_s = Eigen::Vector2d(walk[0], walk[1]);
+  p.min_damping_fraction = c.getDouble("damping_error.min_damping_fraction", 0.0, 1.0);
+  return p;
+}
+
+GpsOffsetParams loadGpsOffsetParams(asv_common::StrictConfig& c) {
+  GpsOffsetParams p;
+  p.enabled = c.getBool("gps_offset.enabled");
+  p.horizontal_std_m = c.getDouble("gps_offset.horizontal_std_m", 1e-3, 1e3);
+  p.vertical_std_m = c.getDouble("gps_offset.vertical_std_m", 1e-3, 1e3);
+  p.time_constant_s = c.getDouble("gps_offset.time_constant_s", 1.0, 1e6);
   return p;
 }
 
@@ -144,6 +168,8 @@ MbcfParams loadMbcfParams(asv_common::StrictConfig& c) {
   p.initial_position_std_m = c.getDouble("initial.position_std_m", 1e-3, 1e4);
   p.initial_velocity_std_mps = c.getDouble("initial.velocity_std_mps", 1e-3, 100.0);
   p.environment_force = loadEnvironmentForceParams(c);
+  p.damping_error = loadDampingErrorParams(c);
+  p.gps_offset = loadGpsOffsetParams(c);
   return p;
 }
 

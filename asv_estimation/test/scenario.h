@@ -78,13 +78,16 @@ inline Scenario constantTurnScenario(double duration, SensorSimulator* sim) {
   return sc;
 }
 
-/// Fossen truth integrated at 1 ms; sampled every 10 ms.
+/// Fossen truth integrated at 1 ms; sampled every 10 ms. `surge_sway_damping` [kg/s] replaces
+/// Table 1's D_x, D_y of the truth when given (a hull the filters' model does not describe).
 inline Scenario fossenScenario(
     double duration, SensorSimulator* sim, ThrustProfile profile = ThrustProfile::kSlowTurns,
-    const Eigen::Vector2d& environment_force_ned = Eigen::Vector2d::Zero()) {
+    const Eigen::Vector2d& environment_force_ned = Eigen::Vector2d::Zero(),
+    const Eigen::Vector2d& surge_sway_damping = Eigen::Vector2d(80.0, 1000.0)) {
   FossenTruth model;
   model.profile = profile;
   model.environment_force_ned = environment_force_ned;
+  model.damping.head<2>() = surge_sway_damping;
   model.x(5) = 0.4;  // initial yaw [rad]
   auto samples = std::make_shared<std::vector<Truth>>();
   const int n = static_cast<int>(std::lround(duration * 100.0));

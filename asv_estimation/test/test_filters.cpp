@@ -7,6 +7,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <string>
+
 namespace asv_estimation {
 namespace {
 
@@ -106,17 +113,30 @@ TEST(AllFilters, EnvironmentForceStateFindsASteadyPushAndKeepsTheFilterConsisten
     SensorSimulator sim;
     const Scenario sc =
         test::fossenScenario(240.0, &sim, test::ThrustProfile::kSlowTurns, push_ned);
+    // The other model-error states are off in both runs: this test isolates b_e against the
+    // paper's model (the truth has Table 1's damping and a GPS without offset).
     Mb3dParams mb3d;
     mb3d.frontend.gps_lever_arm_frd = sim.lever_frd;
     mb3d.environment_force.enabled = enabled;
+    mb3d.damping_error.enabled = false;
+    mb3d.gps_offset.enabled = false;
     MbcfParams mbcf;
     mbcf.frontend.gps_lever_arm_frd = sim.lever_frd;
     mbcf.environment_force.enabled = enabled;
+    mbcf.damping_error.enabled = false;
+    mbcf.gps_offset.enabled = false;
     Mb3dFilter f3(mb3d);
     MbcfFilter fc(mbcf);
     Outcome o;
-    o.mb3d = test::run(&f3, sc, 120.0, [](const Mb3dFilter& f) { return f.covariance(); });
-    o.mbcf = test::run(&fc, sc, 120.0, [](const MbcfFilter& f) { return f.covariance(); });
+    // The SPD check covers the states in use (the blocks of the switched-off states are zero).
+    o.mb3d = test::run(&f3, sc, 120.0, [](const Mb3dFilter& f) {
+      return Eigen::Matrix<double, Mb3dFilter::kDampingError, Mb3dFilter::kDampingError>(
+          f.covariance().topLeftCorner<Mb3dFilter::kDampingError, Mb3dFilter::kDampingError>());
+    });
+    o.mbcf = test::run(&fc, sc, 120.0, [](const MbcfFilter& f) {
+      return Eigen::Matrix<double, MbcfFilter::kDampingError, MbcfFilter::kDampingError>(
+          f.covariance().topLeftCorner<MbcfFilter::kDampingError, MbcfFilter::kDampingError>());
+    });
     print(enabled ? "mb3d, force state" : "mb3d, paper model", o.mb3d);
     print(enabled ? "mbcf, force state" : "mbcf, paper model", o.mbcf);
     o.mb3d_force = f3.x().segment<2>(Mb3dFilter::kEnvForce);
@@ -139,6 +159,93 @@ TEST(AllFilters, EnvironmentForceStateFindsASteadyPushAndKeepsTheFilterConsisten
     EXPECT_LT(pair.first.velocity_rms, 0.75 * pair.second.velocity_rms);
     EXPECT_LT(pair.first.position_nees, 3.0);   // 3 dof: consistent
     EXPECT_GT(pair.second.position_nees, 6.0);  // the biased model is over-confident
+  }
+}
+
+/// Largest horizontal Mahalanobis distance and error [m] of the position in [from, to) with the
+/// GPS removed over that window, and the total surge/sway damping D + dD [kg/s] at `from`.
+struct OutageOutcome {
+  double mahalanobis_max = 0.0, error_max_m = 0.0;
+  Eigen::Vector2d damping_at_outage_kgps = Eigen::Vector2d::Zero();
+};
+
+template <class Filter>
+OutageOutcome runWithGpsOutage(Filter* filter, const Scenario& sc, double from, double to,
+                               const std::function<Eigen::Vector2d(const Filter&)>& damping_of) {
+  OutageOutcome o;
+  bool damping_taken = false;
+  for (const test::Event& e : sc.events) {
+    if (e.sensor == Sensor::kGps && e.stamp >= from && e.stamp < to) continue;
+    test::feed(filter, e);
+    if (e.sensor != Sensor::kImu || !filter->initialized()) continue;
+    const NavState est = filter->state();
+    if (!damping_taken && est.stamp >= from) {
+      o.damping_at_outage_kgps = damping_of(*filter);
+      damping_taken = true;
+    }
+    if (est.stamp < from || est.stamp >= to) continue;
+    const Eigen::Vector3d error_ned = est.position_ned - sc.truth(est.stamp).position_ned;
+    const Eigen::Vector2d dp(error_ned.x(), error_ned.y());
+    const Eigen::Matrix2d p = est.pose_covariance.topLeftCorner<2, 2>();
+    o.mahalanobis_max = std::max(o.mahalanobis_max, std::sqrt(dp.dot(p.inverse() * dp)));
+    o.error_max_m = std::max(o.error_max_m, dp.norm());
+  }
+  return o;
+}
+
+// A lighter hull than Table 1's (D_x 60 instead of 80 kg/s, D_y 300 instead of 1000 kg/s) in a
+// steady 18 N push, slow turns; GPS removed for 60 s after 180 s. With the damping-error states
+// the filters learn D from the GPS track (within 10 / 150 kg/s) and their covariance covers the
+// dead-reckoning error of the outage (horizontal Mahalanobis distance <= 3); with D fixed at
+// Table 1 the world-frame force absorbs the hull's error on each heading, which is wrong on the
+// next one: the outage error is more than 3x larger.
+TEST(AllFilters, DampingErrorStatesLearnALighterHullAndCoverAGpsOutage) {
+  const Eigen::Vector2d push_ned(15.0, -10.0);          // [N]
+  const Eigen::Vector2d true_damping(60.0, 300.0);      // [kg/s] surge, sway
+  const double outage_from = 180.0, outage_to = 240.0;  // [s]
+  SensorSimulator sim;
+  const Scenario sc = test::fossenScenario(outage_to, &sim, test::ThrustProfile::kSlowTurns,
+                                           push_ned, true_damping);
+  std::map<std::string, double> error_on_m;
+  for (bool enabled : {true, false}) {
+    Mb3dParams mb3d;
+    mb3d.frontend.gps_lever_arm_frd = sim.lever_frd;
+    mb3d.damping_error.enabled = enabled;
+    MbcfParams mbcf;
+    mbcf.frontend.gps_lever_arm_frd = sim.lever_frd;
+    mbcf.damping_error.enabled = enabled;
+    Mb3dFilter f3(mb3d);
+    MbcfFilter fc(mbcf);
+    const OutageOutcome o3 =
+        runWithGpsOutage<Mb3dFilter>(&f3, sc, outage_from, outage_to, [&mb3d](const Mb3dFilter& f) {
+          return Eigen::Vector2d(mb3d.model.damping.head<2>() +
+                                 f.x().segment<2>(Mb3dFilter::kDampingError));
+        });
+    const OutageOutcome oc =
+        runWithGpsOutage<MbcfFilter>(&fc, sc, outage_from, outage_to, [&mbcf](const MbcfFilter& f) {
+          return Eigen::Vector2d(mbcf.model.damping.head<2>() +
+                                 f.y().segment<2>(MbcfFilter::kDampingError));
+        });
+    for (const auto& named : {std::make_pair("mb3d", o3), std::make_pair("mbcf", oc)}) {
+      const OutageOutcome& o = named.second;
+      std::printf(
+          "[%s, damping error %s] D at the outage (%.1f, %.1f) kg/s (true %.0f, %.0f); 60 s "
+          "outage: max error %.2f m, max Mahalanobis %.2f\n",
+          named.first, enabled ? "on" : "off", o.damping_at_outage_kgps.x(),
+          o.damping_at_outage_kgps.y(), true_damping.x(), true_damping.y(), o.error_max_m,
+          o.mahalanobis_max);
+      if (enabled) {
+        EXPECT_NEAR(o.damping_at_outage_kgps.x(), true_damping.x(), 10.0);
+        EXPECT_NEAR(o.damping_at_outage_kgps.y(), true_damping.y(), 150.0);
+        EXPECT_LE(o.mahalanobis_max, 3.0);
+        error_on_m[named.first] = o.error_max_m;
+      } else {
+        // Disabled: the states stay exactly zero.
+        EXPECT_EQ(o.damping_at_outage_kgps.x(), mb3d.model.damping(0));
+        EXPECT_EQ(o.damping_at_outage_kgps.y(), mb3d.model.damping(1));
+        EXPECT_GT(o.error_max_m, 3.0 * error_on_m.at(named.first));
+      }
+    }
   }
 }
 

@@ -304,9 +304,15 @@ TEST(Config, ShippedFilesLoadCompletely) {
       EXPECT_DOUBLE_EQ(p.model.restoring_z, 600.0);
       ASSERT_EQ(p.model.thrusters.size(), 2u);
       EXPECT_NEAR(p.model.thrusters[0].position_frd.y(), -0.5, 1e-12);  // port = -y in FRD
+      EXPECT_TRUE(p.damping_error.enabled);
+      EXPECT_DOUBLE_EQ(p.damping_error.initial_std_kgps.y(), 500.0);
+      EXPECT_TRUE(p.gps_offset.enabled);
+      EXPECT_DOUBLE_EQ(p.gps_offset.time_constant_s, 300.0);
     } else {
       const MbcfParams p = loadMbcfParams(c);
       EXPECT_DOUBLE_EQ(p.k_p, 1.0);
+      EXPECT_DOUBLE_EQ(p.damping_error.random_walk_kgps_per_sqrt_s.x(), 0.2);
+      EXPECT_DOUBLE_EQ(p.gps_offset.horizontal_std_m, 1.5);
     }
     const OutputParams out = loadOutputParams(c);
     EXPECT_EQ(out.world_frame_id, "map");
@@ -323,8 +329,10 @@ TEST(Config, MissingUnknownAndOutOfRangeKeysAreNamed) {
     ASSERT_NE(pos, std::string::npos) << from;
     text.replace(pos, from.size(), to);
   };
-  replace("mass_kg: 155.0", "mass_kgg: 155.0");                // typo: unknown + missing
-  replace("integration_dt_s: 0.01", "integration_dt_s: 5.0");  // absurd step
+  replace("mass_kg: 155.0", "mass_kgg: 155.0");                       // typo: unknown + missing
+  replace("integration_dt_s: 0.01", "integration_dt_s: 5.0");         // absurd step
+  replace("min_damping_fraction: 0.1", "min_damping_fraction: 1.5");  // above 1
+  replace("  time_constant_s: 300.0", "  correlation_s: 300.0");      // gps_offset typo
   asv_common::StrictConfig c = asv_common::StrictConfig::fromString(text, "mb3d-test");
   loadMb3dParams(c);
   try {
@@ -335,6 +343,9 @@ TEST(Config, MissingUnknownAndOutOfRangeKeysAreNamed) {
     EXPECT_NE(what.find("model.mass_kg"), std::string::npos) << what;
     EXPECT_NE(what.find("model.mass_kgg"), std::string::npos) << what;
     EXPECT_NE(what.find("model.integration_dt_s"), std::string::npos) << what;
+    EXPECT_NE(what.find("damping_error.min_damping_fraction"), std::string::npos) << what;
+    EXPECT_NE(what.find("gps_offset.time_constant_s"), std::string::npos) << what;
+    EXPECT_NE(what.find("gps_offset.correlation_s"), std::string::npos) << what;
   }
 }
 

@@ -75,7 +75,9 @@ TEST(IcJacobians, GpsAndHeadingMatchNumericalDifferentiation) {
 Mb3dFilter::StateVector someMb3dState() {
   Mb3dFilter::StateVector x;
   x << 5.0, -2.0, 0.03, 0.08, -0.05, 1.2, 0.9, -0.1, 0.02, 0.05, -0.03, 0.12, 0.01, -0.004, 0.002,
-      14.0, -9.0;  // environmental force north, east [N]
+      14.0, -9.0,      // environmental force north, east [N]
+      -25.0, -600.0,   // damping errors dD_x, dD_y [kg/s]
+      0.8, -1.1, 1.5;  // GPS offset north, east, down [m]
   return x;
 }
 
@@ -128,8 +130,9 @@ TEST(MbcfJacobians, ReducedModelAndGpsMatchNumericalDifferentiation) {
   const Eigen::Matrix3d r = rotationFromEuler(0.05, -0.03, 0.8);
   const Eigen::Vector3d omega(0.02, -0.05, 0.1), force(75.0, 2.0, -3.0);
   MbcfFilter::StateVector y;
-  y << 3.0, 4.0, 0.02, 1.1, -0.2, 0.03, 14.0, -9.0;  // ..., environmental force N, E [N]
-  const MbcfFilter::Covariance a = MbcfFilter::derivativeJacobian(r, omega, model);
+  // ..., environmental force N, E [N], damping errors dD_x, dD_y [kg/s], GPS offset NED [m]
+  y << 3.0, 4.0, 0.02, 1.1, -0.2, 0.03, 14.0, -9.0, -25.0, -600.0, 0.8, -1.1, 1.5;
+  const MbcfFilter::Covariance a = MbcfFilter::derivativeJacobian(y, r, omega, model);
   const Eigen::Vector3d lever(0.3, -0.1, -0.6);
   const auto h = MbcfFilter::gpsJacobian();
   for (int i = 0; i < MbcfFilter::kDim; ++i) {

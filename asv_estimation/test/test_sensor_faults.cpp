@@ -291,20 +291,12 @@ const Sample& at(const Result& r, double t) {
 
 class SensorFaults : public ::testing::TestWithParam<std::string> {};
 
-// A criterion that the shipped filters do not meet: printed as NOT MET for the lead, not
-// asserted (kept at the level so that a later tuning can switch it on).
-void reportOnly(bool holds, const std::string& kind, const std::string& what, double value,
-                double limit) {
-  if (!holds)
-    std::printf("NOT MET (%s, reported only): %s: %.3f vs limit %.3f\n", kind.c_str(), what.c_str(),
-                value, limit);
-}
-
 // GPS outage of 60 s at the first turn. Bounds: position error during the outage <= 250 m for
 // IC (IMU-only dead reckoning: 0.5 a t^2 with the residual accelerometer bias and tilt) and
 // <= 80 m for MB3D/MBCF (the model drifts with the wind); the reported 1-sigma grows at least
-// 10x (IC) / 5x (MB3D, MBCF); IC's error stays inside 3 sigma (horizontal Mahalanobis
-// distance <= 3), reported for MB3D/MBCF; 10-20 s after the return the error is within the
+// 10x (IC) / 5x (MB3D, MBCF); the error stays inside 3 sigma for every filter (horizontal
+// Mahalanobis distance <= 3: MB3D/MBCF carry the damping errors and the GPS offset with their
+// uncertainty through the outage); 10-20 s after the return the error is within the
 // pre-outage level (max <= max over 30-60 s + 0.5 m), and from 10 s after the return to the end
 // within the run without the fault (max <= clean max + 0.5 m). The model-based filters come back
 // only because a run of gated fixes re-acquires the GPS (Estimator::gateGps).
@@ -343,12 +335,7 @@ TEST_P(SensorFaults, GpsOutageOf60s) {
   const bool ic = kind == "ic";
   EXPECT_LT(outage_max, ic ? 250.0 : 80.0);
   EXPECT_GT(end_sigma, (ic ? 10.0 : 5.0) * pre_sigma);
-  if (ic) {
-    EXPECT_LE(mahalanobis_max, 3.0);
-  } else {
-    reportOnly(mahalanobis_max <= 3.0, kind, "max Mahalanobis distance in the GPS outage",
-               mahalanobis_max, 3.0);
-  }
+  EXPECT_LE(mahalanobis_max, 3.0);
   EXPECT_LE(ten_s_max, pre_max + 0.5);
   EXPECT_LE(after_max, clean_after_max + 0.5);
 }

@@ -2,13 +2,18 @@
 // (antenna lever arm), compass and gyroscope (omega = nu_2 + b_g) as updates. Accelerometers are
 // not used, as in the paper.
 //
-// State x (17) = [eta (6), nu (6), b_g (3), b_e (2)]:
+// State x (22) = [eta (6), nu (6), b_g (3), b_e (2), dD (2), b_gps (3)]:
 //   eta = [north, east, down [m] (NED), roll phi, pitch theta, yaw psi [rad] (ZYX)],
 //   nu  = [u, v, w [m/s], p, q, r [rad/s]] in the body frame (FRD) at the CoG,
 //   b_g = gyroscope bias [rad/s],
 //   b_e = environmental force north, east [N] (wind, current, wave drift; a random walk, see
 //         EnvironmentForceParams), entering Eq. 2 as tau + R^T (b_e, 0); zero and frozen when
-//         disabled.
+//         disabled,
+//   dD  = error of Table 1's surge and sway damping D_x, D_y [kg/s] (random walks, see
+//         DampingErrorParams), entering Eq. 2 as -(D + diag(dD, 0)) nu_1; zero and frozen when
+//         disabled,
+//   b_gps = slowly varying GPS error north, east, down [m] (first-order Gauss-Markov, see
+//         GpsOffsetParams), added to the predicted fix; zero and frozen when disabled.
 // Restoring force: the paper's G_z acts on eta_z measured from the equilibrium, so the model
 // uses g_z = G_z (down - equilibrium_down_m); equilibrium_down_m is the CoG's down coordinate at
 // rest in the world frame (configuration, 0 when the world origin sits at the resting CoG depth).
@@ -25,10 +30,11 @@ namespace asv_estimation {
 
 class Mb3dFilter : public Estimator {
  public:
-  static constexpr int kDim = 17;
+  static constexpr int kDim = 22;
   using StateVector = Eigen::Matrix<double, kDim, 1>;
   using Covariance = Eigen::Matrix<double, kDim, kDim>;
-  static constexpr int kPos = 0, kEuler = 3, kLinVel = 6, kAngVel = 9, kBias = 12, kEnvForce = 15;
+  static constexpr int kPos = 0, kEuler = 3, kLinVel = 6, kAngVel = 9, kBias = 12, kEnvForce = 15,
+                       kDampingError = 17, kGpsOffset = 19;
 
   explicit Mb3dFilter(const Mb3dParams& params);
 
@@ -68,6 +74,8 @@ class Mb3dFilter : public Estimator {
 
  private:
   void step(double dt);
+  /// Keeps D + dD >= min_damping_fraction D (a negative damping would make the model unstable).
+  void clampDampingError();
   void tryInitialize(double stamp);
   template <int N>
   void applyUpdate(const Eigen::Matrix<double, N, 1>& innovation,

@@ -10,12 +10,16 @@
 // held from its sample over the compass interval and integrated by the IMU steps it covers, as
 // omega_c enters the attitude ODE above (not as one jump per compass sample).
 //
-// Translation: EKF on y (8) = [p (NED) [m], nu_1 = (u, v, w) (FRD) [m/s], b_e (north, east) [N]]
-// with the translational part of Fossen's model (Eq. 2) driven by the CF attitude and rate:
+// Translation: EKF on y (13) = [p (NED) [m], nu_1 = (u, v, w) (FRD) [m/s], b_e (north, east) [N],
+// dD (surge, sway) [kg/s], b_gps (NED) [m]] with the translational part of Fossen's model (Eq. 2)
+// driven by the CF attitude and rate:
 //   p_dot = R_hat nu_1,
-//   m nu_1_dot = tau_1 + R_hat^T (b_e, 0) - m omega x nu_1 - D_1 nu_1 - (0, 0, G_z (down - eq)),
+//   m nu_1_dot = tau_1 + R_hat^T (b_e, 0) - m omega x nu_1 - (D_1 + diag(dD, 0)) nu_1
+//                - (0, 0, G_z (down - eq)),
 // b_e the environmental force (wind, current, wave drift) as a random walk (EnvironmentForceParams;
-// zero and frozen when disabled).
+// zero and frozen when disabled), dD the error of Table 1's surge and sway damping as random walks
+// (DampingErrorParams; zero and frozen when disabled), b_gps the slowly varying GPS error as a
+// first-order Gauss-Markov process added to the predicted fix (GpsOffsetParams).
 // GPS (with lever arm) updates it. Yaw rate comes from the gyro through the CF.
 //
 // Beyond the paper: a horizontal accelerometer bias b_a is indistinguishable from a tilt for
@@ -36,8 +40,8 @@ namespace asv_estimation {
 
 class MbcfFilter : public Estimator {
  public:
-  static constexpr int kDim = 8;
-  static constexpr int kPos = 0, kVel = 3, kEnvForce = 6;
+  static constexpr int kDim = 13;
+  static constexpr int kPos = 0, kVel = 3, kEnvForce = 6, kDampingError = 8, kGpsOffset = 10;
   using StateVector = Eigen::Matrix<double, kDim, 1>;
   using Covariance = Eigen::Matrix<double, kDim, kDim>;
 
@@ -65,7 +69,7 @@ class MbcfFilter : public Estimator {
   static StateVector derivative(const StateVector& y, const Eigen::Matrix3d& r_ned_frd,
                                 const Eigen::Vector3d& omega_frd, const Eigen::Vector3d& force_frd,
                                 const BoatModelParams& model);
-  static Covariance derivativeJacobian(const Eigen::Matrix3d& r_ned_frd,
+  static Covariance derivativeJacobian(const StateVector& y, const Eigen::Matrix3d& r_ned_frd,
                                        const Eigen::Vector3d& omega_frd,
                                        const BoatModelParams& model);
   static Eigen::Vector3d predictGps(const StateVector& y, const Eigen::Matrix3d& r_ned_frd,
@@ -75,7 +79,7 @@ class MbcfFilter : public Estimator {
   static Eigen::Vector3d correction(const Eigen::Vector3d& v, const Eigen::Vector3d& v_hat,
                                     double weight);
   /// Specific force [m/s^2] (FRD) the model predicts, without gravity:
-  /// (tau_1 + R^T b_e - D_1 nu_1 - g_z) / m.
+  /// (tau_1 + R^T b_e - (D_1 + dD) nu_1 - g_z) / m.
   static Eigen::Vector3d modelAcceleration(const StateVector& y, const Eigen::Matrix3d& r_ned_frd,
                                            const Eigen::Vector3d& force_frd,
                                            const BoatModelParams& model);
@@ -89,6 +93,8 @@ class MbcfFilter : public Estimator {
 
  private:
   void step(double dt);
+  /// Keeps D + dD >= min_damping_fraction D (a negative damping would make the model unstable).
+  void clampDampingError();
   void applyCorrection(const Eigen::Vector3d& omega_c, double hold_s);
   void tryInitialize(double stamp);
 

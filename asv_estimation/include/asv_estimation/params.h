@@ -81,6 +81,39 @@ struct EnvironmentForceParams {
   double initial_std_n = 20.0;            // [N] prior on each component at initialization
 };
 
+/// Error of Table 1's linear surge and sway damping D_x, D_y as states (a random walk each):
+/// m nu_1_dot = ... - (D + diag(dD_x, dD_y, 0)) nu_1. Table 1 is a fit for the paper's boat; a
+/// real hull's drag is quadratic in the speed through the water (its linear equivalent changes
+/// with speed and leeway) and the sway damping governs how far a side force (beam wind) pushes
+/// the boat sideways. With D fixed, the world-frame force b_e absorbs D_y's error on a straight
+/// leg as a force across the hull, which points along the hull after a turn (measured: 91 N,
+/// 0.85 m/s, 50 m in a 60 s GPS outage). The states are estimated while the GPS is present (the
+/// GPS track against the compass heading gives the leeway) and carried with their uncertainty
+/// through an outage. Disabled, the filters are exactly the previous ones (the states stay zero).
+struct DampingErrorParams {
+  bool enabled = true;
+  Eigen::Vector2d initial_std_kgps = Eigen::Vector2d(40.0, 500.0);  // [kg/s] surge, sway prior
+  // [kg/s/sqrt(s)] how fast the linear-equivalent damping may change (speed, load)
+  Eigen::Vector2d random_walk_kgps_per_sqrt_s = Eigen::Vector2d(0.2, 2.0);
+  // [-] D + dD is kept at least this fraction of Table 1's D (a hull always damps)
+  double min_damping_fraction = 0.1;
+};
+
+/// Slowly varying error of the GPS fixes (satellite geometry, ionosphere, multipath) as a
+/// first-order Gauss-Markov state per NED axis, p_gps = p + R lever + b_gps + white noise. Such an
+/// error is common to minutes of fixes: averaging them cannot remove it, and a filter that takes
+/// the fixes as independent claims a position accuracy of decimetres while it is off by the
+/// offset (measured: 1.8 m error at 0.5 m 1-sigma on the windy mission with the GPS present).
+/// The state is not observable from the GPS alone; it keeps the position covariance honest and
+/// lets a slow drift of the fixes be an offset instead of a velocity. Disabled, the filters are
+/// exactly the previous ones (the state stays zero).
+struct GpsOffsetParams {
+  bool enabled = true;
+  double horizontal_std_m = 1.5;   // [m] stationary std of the north and east offsets
+  double vertical_std_m = 3.0;     // [m] stationary std of the down offset
+  double time_constant_s = 300.0;  // [s] correlation time
+};
+
 /// Model-based 3-D filter.
 struct Mb3dParams {
   FrontendParams frontend;
@@ -94,6 +127,8 @@ struct Mb3dParams {
   double initial_yaw_std_rad = 0.1;
   double initial_gyro_bias_std_radps = 0.01;
   EnvironmentForceParams environment_force;
+  DampingErrorParams damping_error;
+  GpsOffsetParams gps_offset;
 };
 
 /// Complementary attitude filter + reduced model-based EKF.
@@ -117,6 +152,8 @@ struct MbcfParams {
   double initial_position_std_m = 2.0;
   double initial_velocity_std_mps = 0.5;
   EnvironmentForceParams environment_force;
+  DampingErrorParams damping_error;
+  GpsOffsetParams gps_offset;
 };
 
 /// World frame and output settings of the ROS wrappers (kept ROS-free so that the headless
@@ -142,6 +179,8 @@ IcParams loadIcParams(asv_common::StrictConfig& config);
 Mb3dParams loadMb3dParams(asv_common::StrictConfig& config);
 MbcfParams loadMbcfParams(asv_common::StrictConfig& config);
 EnvironmentForceParams loadEnvironmentForceParams(asv_common::StrictConfig& config);
+DampingErrorParams loadDampingErrorParams(asv_common::StrictConfig& config);
+GpsOffsetParams loadGpsOffsetParams(asv_common::StrictConfig& config);
 OutputParams loadOutputParams(asv_common::StrictConfig& config);
 
 }  // namespace asv_estimation
