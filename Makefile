@@ -68,7 +68,7 @@ sanitize: deps
 	  ctest --output-on-failure -R _gtest_
 
 # libFuzzer targets (fuzz/): the map loader, the strict config loaders, the scan + encoder path.
-FUZZ_SECONDS ?= 60
+FUZZ_SECONDS ?= 180
 fuzz:
 	dpkg-query -W clang libclang-rt-14-dev >/dev/null 2>&1 || \
 	  { apt-get update -q && apt-get install -y -q --no-install-recommends clang libclang-rt-14-dev; }

@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets into /tmp/fuzz_build and runs each for N seconds (default 60).
+# Builds the libFuzzer targets into $FUZZ_BUILD_DIR (default: build/fuzz in the workspace) and runs
+# each for N seconds (default 60).
 #   fuzz/run_fuzzers.sh [seconds] [target...]
-# The seeds in fuzz/corpus/<target>/ are copied to a scratch corpus under /tmp/fuzz_build, so the
-# repository's seed folders stay small. Crash inputs land in /tmp/fuzz_build/artifacts/<target>/.
+# The seeds in fuzz/corpus/<target>/ are copied to a scratch corpus under the build folder, so the
+# repository's seed folders stay small. Crash inputs land in <build>/artifacts/<target>/.
 set -euo pipefail
 export PATH=/usr/bin:$PATH
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-build=/tmp/fuzz_build
+build="${FUZZ_BUILD_DIR:-$here/../build/fuzz}"
+mkdir -p "$build"
+build="$(cd "$build" && pwd)"
 seconds="${1:-60}"
 shift || true
 targets=("$@")

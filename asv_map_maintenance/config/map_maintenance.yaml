@@ -95,9 +95,10 @@ relocalization:                 # the first registrations of a session against a
   enabled: true                 # search shifted priors while no registration of the session passed; default true
   search_radius_m: 6.0          # [m] horizontal shifts of the prior tried, up to this far (GPS offsets of two sessions); default 6
   grid_step_m: 1.5              # [m] between tried shifts, below icp.matcher.max_correspondence_distance_m; default 1.5
-  min_overlap_margin: 0.1       # [-] the best solution's overlap ratio must beat every distinct other's by this (else ambiguous); default 0.1
+  min_overlap_margin: 0.1       # [-] the best solution's overlap ratio must beat every distinct accepted one's by this, a rejected one's by a quarter of it (else ambiguous); default 0.1
   distinct_solution_m: 0.5      # [m] solutions further apart than this are distinct; default 0.5
   retry_period_s: 10.0          # [s] sweep time between two searches while unlocalised; default 10
+  lost_after_s: 60.0            # [s] no registration for this long: the correction is stale, search again (0 = only at a session's start); default 60
 
 frame:                          # stored with a saved map; a map of another frame/datum is refused
   frame_id: map                 # default map

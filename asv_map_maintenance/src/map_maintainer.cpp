@@ -51,6 +51,7 @@ void MapMaintainer::reset() {
   session_counted_ = false;
   localized_ = true;  // an empty map is built at the priors of this session
   last_relocalization_s_ = -1e300;
+  last_accepted_s_ = -1e300;
 }
 
 void MapMaintainer::correctPose(const Eigen::Isometry3d& pose,
@@ -74,6 +75,7 @@ void MapMaintainer::loadMap(const std::string& path) {
   last_stamp_s_ = -1e300;  // a new session may replay older recordings
   localized_ = map_->size() == 0;
   last_relocalization_s_ = -1e300;
+  last_accepted_s_ = -1e300;
 }
 
 bool MapMaintainer::relocalize(const std::vector<Eigen::Vector3f>& points,
@@ -120,7 +122,11 @@ bool MapMaintainer::relocalize(const std::vector<Eigen::Vector3f>& points,
     const Eigen::Vector3d other_place((other.solution * prior_pose).translation());
     const double apart_m = (other_place - place(chosen)).norm();
     if (apart_m <= r.distinct_solution_m) continue;  // the same place, reached from another shift
-    if (other.overlap_ratio > chosen.overlap_ratio - r.min_overlap_margin) {
+    // A rejected place (ill-conditioned, unconverged) competes only when it fits about as well:
+    // its solution along the directions it cannot pin is arbitrary, so many such places fit the
+    // bank of a shore alike, a little worse than the place the boathouse pins.
+    const double margin = other.accepted ? r.min_overlap_margin : 0.25 * r.min_overlap_margin;
+    if (other.overlap_ratio > chosen.overlap_ratio - margin) {
       ++counters_.relocalizations_ambiguous;
       *why = "ambiguous: places " + std::to_string(apart_m) + " m apart fit with overlap " +
              std::to_string(chosen.overlap_ratio) + " and " + std::to_string(other.overlap_ratio) +
@@ -177,6 +183,7 @@ SweepOutcome MapMaintainer::processSweep(Sweep sweep, const Eigen::Isometry3d& p
     out.index_rebuilt = true;
     out.map_initialised = true;
     out.registration.accepted = true;
+    last_accepted_s_ = sweep.stamp_s;
     out.registration.transform = correction_;
     out.corrected_pose = correction_ * prior_pose;
     return out;
@@ -186,7 +193,9 @@ SweepOutcome MapMaintainer::processSweep(Sweep sweep, const Eigen::Isometry3d& p
   out.registration =
       icp_.registerPoints(sweep.points, *map_, guess, (guess * prior_pose).translation());
   const RelocalizationParams& reloc = params_.relocalization;
-  if (!out.registration.accepted && !localized_ && reloc.enabled &&
+  const bool stale = reloc.lost_after_s > 0.0 && last_accepted_s_ > -1e299 &&
+                     sweep.stamp_s - last_accepted_s_ > reloc.lost_after_s;
+  if (!out.registration.accepted && (!localized_ || stale) && reloc.enabled &&
       sweep.stamp_s - last_relocalization_s_ >= reloc.retry_period_s) {
     // The session's GPS offsets are not the map's: look for the place around the prior.
     last_relocalization_s_ = sweep.stamp_s;
@@ -199,7 +208,10 @@ SweepOutcome MapMaintainer::processSweep(Sweep sweep, const Eigen::Isometry3d& p
       out.registration.reason += "; relocalization: " + why;
     }
   }
-  if (out.registration.accepted) localized_ = true;
+  if (out.registration.accepted) {
+    localized_ = true;
+    last_accepted_s_ = sweep.stamp_s;
+  }
   if (!out.registration.accepted) {
     ++counters_.registrations_rejected;
     out.corrected_pose = guess * prior_pose;

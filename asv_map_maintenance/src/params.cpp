@@ -92,6 +92,7 @@ MapMaintenanceParams readParams(asv_common::StrictConfig* c, const std::string& 
   r.min_overlap_margin = c->getDouble(k("relocalization.min_overlap_margin"), 0.0, 1.0);
   r.distinct_solution_m = c->getDouble(k("relocalization.distinct_solution_m"), 0.01, 100.0);
   r.retry_period_s = c->getDouble(k("relocalization.retry_period_s"), 0.0, 1e6);
+  r.lost_after_s = c->getDouble(k("relocalization.lost_after_s"), 0.0, 1e7);
   if (r.search_radius_m / r.grid_step_m > 20.0)
     c->addError(k("relocalization.grid_step_m"),
                 "more than 20 steps per side of the search (over 1600 registrations per search)");

@@ -92,6 +92,7 @@ class MapMaintainer {
   bool session_counted_ = false;
   bool localized_ = true;  // false from loadMap until a registration passes
   double last_relocalization_s_ = -1e300;
+  double last_accepted_s_ = -1e300;  // sweep stamp of the last accepted registration
   /// Registers `points` from a grid of horizontal shifts of `guess`; true with the one
   /// unambiguous best solution, else false with the reason.
   bool relocalize(const std::vector<Eigen::Vector3f>& points, const Eigen::Isometry3d& guess,

@@ -124,11 +124,15 @@ struct RelocalizationParams {
   bool enabled = true;
   double search_radius_m = 6.0;  // [m] horizontal shifts of the prior tried, up to this far
   double grid_step_m = 1.5;      // [m] between tried shifts (below ICP's correspondence distance)
-  // [-] the best solution's overlap ratio must exceed that of every other distinct solution by
-  //     this much, else the place is ambiguous (a row of posts) and nothing is accepted
+  // [-] the best solution's overlap ratio must exceed that of every other distinct accepted
+  //     solution by this much (a quarter of it for rejected ones), else the place is ambiguous
+  //     (a row of posts) and nothing is accepted
   double min_overlap_margin = 0.1;
   double distinct_solution_m = 0.5;  // [m] solutions further apart than this are distinct
   double retry_period_s = 10.0;      // [s] sweep time between two searches while unlocalised
+  // [s] without an accepted registration for this long the correction is stale (the GPS offset
+  //     moved on): searching again; 0 = only until the first registration of a session
+  double lost_after_s = 60.0;
 };
 
 struct MapMaintenanceParams {
