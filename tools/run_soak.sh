@@ -33,9 +33,25 @@ echo "soak: processing"
 start=$(date +%s)
 rosrun asv_headless process_bag --input "$out/mission.bag" --output "$out" --quiet > "$out/process_bag.log" 2>&1 &
 pid=$!
-# rosrun execs through a shell: follow the process_bag process itself.
-sleep 1
-child=$(pgrep -P "$pid" -f process_bag || echo "$pid")
+# rosrun finds the binary with helper processes (whose command lines name it too), then execs it:
+# follow the process named process_bag (the rosrun pid once exec'd, or a child), waiting for it on
+# a slow machine.
+child=""
+for _ in $(seq 1 300); do
+  if [ "$(cat "/proc/$pid/comm" 2>/dev/null)" = process_bag ]; then
+    child=$pid
+  else
+    child=$(pgrep -P "$pid" -x process_bag || true)
+  fi
+  [ -n "$child" ] && break
+  kill -0 "$pid" 2>/dev/null || break
+  sleep 0.1
+done
+if [ -z "$child" ]; then
+  echo "soak: process_bag did not start under rosrun (pid $pid)" >&2
+  wait "$pid" || true
+  exit 1
+fi
 echo "wall_s,rss_mib" > "$out/soak_memory.csv"
 hwm_kib=0
 while kill -0 "$child" 2>/dev/null; do
