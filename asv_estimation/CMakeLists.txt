@@ -90,7 +90,7 @@ endif()
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
-  foreach(_test test_jacobians test_filters test_frontend test_frames_geodesy)
+  foreach(_test test_jacobians test_filters test_frontend test_frames_geodesy test_map_fixes)
     catkin_add_gtest(${_test} test/${_test}.cpp)
     target_link_libraries(${_test} ${PROJECT_NAME}_core ${GTEST_MAIN_LIBRARIES})
     target_compile_definitions(${_test} PRIVATE

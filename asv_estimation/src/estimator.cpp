@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -17,6 +18,8 @@ const char* sensorName(Sensor sensor) {
       return "compass";
     case Sensor::kThrusters:
       return "thrusters";
+    case Sensor::kMapFix:
+      return "map_fix";
   }
   return "unknown";
 }
@@ -65,6 +68,7 @@ bool Estimator::admit(Sensor sensor, double stamp, bool valid) {
       release(std::numeric_limits<double>::infinity());
       reset();
       ++resets_;
+      motion_history_.clear();
       last_stamp_.fill(kNaN);
       newest_stamp_ = kNaN;
       released_until_ = kNaN;
@@ -106,6 +110,17 @@ void Estimator::release(double up_to_stamp) {
     released_until_ = std::get<0>(buffer_.begin()->first);
     buffer_.erase(buffer_.begin());
     dispatch(pending);
+    if (!fusesMapFixes()) continue;
+    // The motion history bridges late map fixes: one entry per released stamp, as far back as a
+    // fix may be late (plus the reorder buffer it waited in).
+    if (motion_history_.empty() || released_until_ > motion_history_.back().stamp)
+      motion_history_.push_back(MotionSample{released_until_, motion_ned_});
+    else
+      motion_history_.back().motion_ned = motion_ned_;
+    const double keep_from =
+        released_until_ - map_fix_.max_delay_s - frontend_.reorder_buffer_s - 0.5;
+    while (motion_history_.size() > 2 && motion_history_[1].stamp < keep_from)
+      motion_history_.pop_front();
   }
 }
 
@@ -127,7 +142,71 @@ void Estimator::dispatch(const Pending& pending) {
     case Sensor::kThrusters:
       processThrust(pending.thrust);
       break;
+    case Sensor::kMapFix:
+      processMapFix(pending.map_fix, Eigen::Vector3d::Zero(), 0.0);
+      break;
   }
+}
+
+void Estimator::processMapFix(const MapFixSample&, const Eigen::Vector3d&, double) {
+  ++mutableCounters(Sensor::kMapFix).rejected_invalid;  // no map-offset state in this filter
+}
+
+void Estimator::setMapOffsetPrior(const Eigen::Vector3d& offset_ned,
+                                  const Eigen::Matrix3d& covariance_ned) {
+  map_offset_prior_.known = true;
+  map_offset_prior_.mean_ned = offset_ned;
+  map_offset_prior_.covariance_ned = 0.5 * (covariance_ned + covariance_ned.transpose());
+  applyMapOffsetPrior();
+}
+
+bool Estimator::addMapFix(const MapFixSample& fix) {
+  SensorCounters& c = mutableCounters(Sensor::kMapFix);
+  bool valid = fusesMapFixes() && std::isfinite(fix.stamp) && fix.position_ned.allFinite() &&
+               fix.covariance_ned.allFinite();
+  if (valid) {
+    const Eigen::Matrix3d sym = 0.5 * (fix.covariance_ned + fix.covariance_ned.transpose());
+    valid = (sym - fix.covariance_ned).cwiseAbs().maxCoeff() <= 1e-9 * (1.0 + sym.norm()) &&
+            sym.diagonal().minCoeff() > 0.0 && sym.llt().info() == Eigen::Success;
+  }
+  if (!valid) {
+    ++c.rejected_invalid;
+    return false;
+  }
+  // A fix can neither start a timeline nor confirm a new one: it must lie on the current one.
+  const std::size_t index = static_cast<std::size_t>(Sensor::kMapFix);
+  if (!std::isfinite(newest_stamp_) || fix.stamp > newest_stamp_ + frontend_.max_time_jump_s ||
+      fix.stamp == last_stamp_[index]) {
+    ++c.rejected_out_of_order;
+    return false;
+  }
+  if (!std::isfinite(released_until_) || fix.stamp >= released_until_) {
+    if (!admit(Sensor::kMapFix, fix.stamp, true)) return false;
+    Pending p;
+    p.sensor = Sensor::kMapFix;
+    p.map_fix = fix;
+    enqueue(fix.stamp, std::move(p));
+    return true;
+  }
+  // Late: bridged with the predicted motion since its stamp.
+  const double delay = released_until_ - fix.stamp;
+  if (delay > map_fix_.max_delay_s || motion_history_.empty() ||
+      fix.stamp < motion_history_.front().stamp) {
+    ++c.rejected_out_of_order;
+    return false;
+  }
+  auto after =
+      std::lower_bound(motion_history_.begin(), motion_history_.end(), fix.stamp,
+                       [](const MotionSample& m, double stamp) { return m.stamp < stamp; });
+  Eigen::Vector3d motion_at_fix = after->motion_ned;
+  if (after != motion_history_.begin() && after->stamp > fix.stamp) {
+    const MotionSample& before = *(after - 1);
+    const double w = (fix.stamp - before.stamp) / (after->stamp - before.stamp);
+    motion_at_fix = (1.0 - w) * before.motion_ned + w * after->motion_ned;
+  }
+  if (!(fix.stamp <= last_stamp_[index])) last_stamp_[index] = fix.stamp;  // also when NaN
+  processMapFix(fix, motion_ned_ - motion_at_fix, delay);
+  return true;
 }
 
 bool Estimator::addImu(const ImuSample& imu) {

@@ -54,7 +54,9 @@ Matrix3d eulerRateEulerJacobian(double roll, double pitch, const Vector3d& w) {
 }
 
 Mb3dFilter::Mb3dFilter(const Mb3dParams& params)
-    : Estimator(params.frontend), params_(params), thrust_(params.model.command_timeout_s) {}
+    : Estimator(params.frontend), params_(params), thrust_(params.model.command_timeout_s) {
+  enableMapFixes(params.map_fix);
+}
 
 void Mb3dFilter::reset() {
   initialized_ = false;
@@ -165,7 +167,9 @@ void Mb3dFilter::step(double dt) {
   const BoatModelParams& m = params_.model;
   const Vector6d tau = thrust_.at(time_);
   Covariance f = Covariance::Identity() + dt * derivativeJacobian(x_, m);
-  x_ += dt * derivative(x_, tau, m);
+  const StateVector xdot = derivative(x_, tau, m);
+  x_ += dt * xdot;
+  recordMotion(dt * xdot.segment<3>(kPos));
   const GpsOffsetParams& offset = params_.gps_offset;
   const double offset_decay = offset.enabled ? std::exp(-dt / offset.time_constant_s) : 1.0;
   if (offset.enabled) {  // exact discretization of b_dot = -b / tau
@@ -197,6 +201,8 @@ void Mb3dFilter::step(double dt) {
     covariance_(kGpsOffset + 2, kGpsOffset + 2) +=
         offset.vertical_std_m * offset.vertical_std_m * keep;
   }
+  if (mapOffsetPrior().known)
+    covariance_.diagonal().segment<3>(kMapOffset).array() += mapOffsetProcessVariance(dt);
   covariance_ = 0.5 * (covariance_ + covariance_.transpose());
   time_ += dt;
 }
@@ -269,8 +275,50 @@ void Mb3dFilter::tryInitialize(double stamp) {
                                                 {kDampingError, 1, damping_std.x()},
                                                 {kDampingError + 1, 1, damping_std.y()},
                                                 {kGpsOffset, 2, offset_std.x()},
-                                                {kGpsOffset + 2, 1, offset_std.y()}});
+                                                {kGpsOffset + 2, 1, offset_std.y()},
+                                                {kMapOffset, 3, kUnanchoredMapStdM}});
   initialize(stamp, x, p);
+  applyMapOffsetPrior();
+}
+
+void Mb3dFilter::applyMapOffsetPrior() {
+  if (initialized_ && mapOffsetPrior().known)
+    setMapOffsetState<kDim>(mapOffsetPrior(), kMapOffset, &x_, &covariance_);
+}
+
+bool Mb3dFilter::anchorMapToCurrentEstimate() {
+  if (!initialized_) return false;
+  cloneMapOffsetFromPosition<kDim>(kPos, kMapOffset, &x_, &covariance_);
+  // Kept as the prior of a restart (without the correlations, which a restart loses).
+  MapOffsetPrior prior;
+  prior.known = true;
+  prior.covariance_ned = covariance_.block<3, 3>(kMapOffset, kMapOffset);
+  rememberMapOffsetPrior(prior);
+  return true;
+}
+
+void Mb3dFilter::setMapOffsetPriorFromGpsStatistics() {
+  const GpsOffsetParams& g = params_.gps_offset;
+  setMapOffsetPrior(Vector3d::Zero(), Vector3d(g.horizontal_std_m * g.horizontal_std_m,
+                                               g.horizontal_std_m * g.horizontal_std_m,
+                                               g.vertical_std_m * g.vertical_std_m)
+                                          .asDiagonal());
+}
+
+void Mb3dFilter::processMapFix(const MapFixSample& fix, const Vector3d& motion_since_fix_ned,
+                               double delay_s) {
+  if (!initialized_ || !mapOffsetPrior().known) {
+    ++mutableCounters(Sensor::kMapFix).rejected_invalid;
+    return;
+  }
+  if (fix.stamp > time_) predictTo(fix.stamp);
+  Vector3d innovation;
+  Eigen::Matrix<double, 3, kDim> h;
+  Matrix3d r;
+  if (!mapFixUpdate<kDim>(fix, motion_since_fix_ned, delay_s, x_, covariance_, kPos, kMapOffset,
+                          &innovation, &h, &r))
+    return;
+  applyUpdate<3>(innovation, h, r);
 }
 
 void Mb3dFilter::processImu(const ImuSample& imu) {
@@ -350,6 +398,11 @@ NavState Mb3dFilter::state() const {
   j.block<3, 3>(3, kEuler) = r * eulerRateTransform(roll, pitch).inverse();
   s.pose_covariance = j * covariance_ * j.transpose();
   s.twist_covariance = covariance_.block<6, 6>(kLinVel, kLinVel);
+  s.gps_offset_ned = x_.segment<3>(kGpsOffset);
+  s.gps_offset_variance_ned = covariance_.diagonal().segment<3>(kGpsOffset);
+  s.map_offset_known = mapOffsetPrior().known;
+  s.map_offset_ned = x_.segment<3>(kMapOffset);
+  s.map_offset_variance_ned = covariance_.diagonal().segment<3>(kMapOffset);
   return s;
 }
 

@@ -19,7 +19,9 @@ Vector3d linearDamping(const MbcfFilter::StateVector& y, const BoatModelParams& 
 }  // namespace
 
 MbcfFilter::MbcfFilter(const MbcfParams& params)
-    : Estimator(params.frontend), params_(params), thrust_(params.model.command_timeout_s) {}
+    : Estimator(params.frontend), params_(params), thrust_(params.model.command_timeout_s) {
+  enableMapFixes(params.map_fix);
+}
 
 void MbcfFilter::reset() {
   initialized_ = false;
@@ -100,7 +102,9 @@ void MbcfFilter::step(double dt) {
   const Matrix3d r = attitude_.toRotationMatrix();
   const Vector3d force = thrust_.at(time_).head<3>();
   Covariance f = Covariance::Identity() + dt * derivativeJacobian(y_, r, omega_, m);
-  y_ += dt * derivative(y_, r, omega_, force, m);
+  const StateVector ydot = derivative(y_, r, omega_, force, m);
+  y_ += dt * ydot;
+  recordMotion(dt * ydot.segment<3>(kPos));
   const GpsOffsetParams& offset = params_.gps_offset;
   const double offset_decay = offset.enabled ? std::exp(-dt / offset.time_constant_s) : 1.0;
   if (offset.enabled) {  // exact discretization of b_dot = -b / tau
@@ -125,6 +129,8 @@ void MbcfFilter::step(double dt) {
     covariance_(kGpsOffset + 2, kGpsOffset + 2) +=
         offset.vertical_std_m * offset.vertical_std_m * keep;
   }
+  if (mapOffsetPrior().known)
+    covariance_.diagonal().segment<3>(kMapOffset).array() += mapOffsetProcessVariance(dt);
   covariance_ = 0.5 * (covariance_ + covariance_.transpose());
   time_ += dt;
 }
@@ -171,8 +177,63 @@ void MbcfFilter::tryInitialize(double stamp) {
                                {kDampingError, 1, damping_std.x()},
                                {kDampingError + 1, 1, damping_std.y()},
                                {kGpsOffset, 2, offset.enabled ? offset.horizontal_std_m : 0.0},
-                               {kGpsOffset + 2, 1, offset.enabled ? offset.vertical_std_m : 0.0}});
+                               {kGpsOffset + 2, 1, offset.enabled ? offset.vertical_std_m : 0.0},
+                               {kMapOffset, 3, kUnanchoredMapStdM}});
   initialize(stamp, Eigen::Quaterniond(r), Vector3d::Zero(), y, p);
+  applyMapOffsetPrior();
+}
+
+void MbcfFilter::applyMapOffsetPrior() {
+  if (initialized_ && mapOffsetPrior().known)
+    setMapOffsetState<kDim>(mapOffsetPrior(), kMapOffset, &y_, &covariance_);
+}
+
+bool MbcfFilter::anchorMapToCurrentEstimate() {
+  if (!initialized_) return false;
+  cloneMapOffsetFromPosition<kDim>(kPos, kMapOffset, &y_, &covariance_);
+  MapOffsetPrior prior;  // the prior of a restart (which loses the correlations)
+  prior.known = true;
+  prior.covariance_ned = covariance_.block<3, 3>(kMapOffset, kMapOffset);
+  rememberMapOffsetPrior(prior);
+  return true;
+}
+
+void MbcfFilter::setMapOffsetPriorFromGpsStatistics() {
+  const GpsOffsetParams& g = params_.gps_offset;
+  setMapOffsetPrior(Vector3d::Zero(), Vector3d(g.horizontal_std_m * g.horizontal_std_m,
+                                               g.horizontal_std_m * g.horizontal_std_m,
+                                               g.vertical_std_m * g.vertical_std_m)
+                                          .asDiagonal());
+}
+
+void MbcfFilter::processMapFix(const MapFixSample& fix, const Vector3d& motion_since_fix_ned,
+                               double delay_s) {
+  if (!initialized_ || !mapOffsetPrior().known) {
+    ++mutableCounters(Sensor::kMapFix).rejected_invalid;
+    return;
+  }
+  if (fix.stamp > time_) predictTo(fix.stamp);
+  Vector3d innovation;
+  Eigen::Matrix<double, 3, kDim> h;
+  Matrix3d r;
+  if (!mapFixUpdate<kDim>(fix, motion_since_fix_ned, delay_s, y_, covariance_, kPos, kMapOffset,
+                          &innovation, &h, &r))
+    return;
+  applyUpdate<3>(innovation, h, r);
+}
+
+template <int N>
+void MbcfFilter::applyUpdate(const Eigen::Matrix<double, N, 1>& innovation,
+                             const Eigen::Matrix<double, N, kDim>& h,
+                             const Eigen::Matrix<double, N, N>& r) {
+  const Eigen::Matrix<double, N, N> s = h * covariance_ * h.transpose() + r;
+  const Eigen::Matrix<double, kDim, N> pht = covariance_ * h.transpose();
+  const Eigen::Matrix<double, kDim, N> k = pht * s.inverse();
+  y_ += k * innovation;
+  clampDampingError();
+  // Joseph form expanded into rank-N terms (see IcFilter::applyUpdate).
+  covariance_ += -k * pht.transpose() - pht * k.transpose() + (k * s) * k.transpose();
+  covariance_ = 0.5 * (covariance_ + covariance_.transpose());
 }
 
 void MbcfFilter::processImu(const ImuSample& imu) {
@@ -292,14 +353,7 @@ void MbcfFilter::processGps(const GpsSample& gps) {
   const Eigen::Matrix<double, 3, kDim> h = gpsJacobian();
   Eigen::Matrix3d r;
   if (!gateGps<kDim>(gps, innovation, h, 0, &covariance_, &r)) return;
-  const Eigen::Matrix3d s = h * covariance_ * h.transpose() + r;
-  const Eigen::Matrix<double, kDim, 3> pht = covariance_ * h.transpose();
-  const Eigen::Matrix<double, kDim, 3> k = pht * s.inverse();
-  y_ += k * innovation;
-  clampDampingError();
-  // Joseph form expanded into rank-3 terms (see IcFilter::applyUpdate).
-  covariance_ += -k * pht.transpose() - pht * k.transpose() + (k * s) * k.transpose();
-  covariance_ = 0.5 * (covariance_ + covariance_.transpose());
+  applyUpdate<3>(innovation, h, r);
 }
 
 void MbcfFilter::processThrust(const ThrustSample& thrust) {
@@ -325,6 +379,11 @@ NavState MbcfFilter::state() const {
   s.twist_covariance.block<3, 3>(0, 0) = covariance_.block<3, 3>(kVel, kVel);
   s.twist_covariance.diagonal().tail<3>().setConstant(params_.reported_angular_rate_std_radps *
                                                       params_.reported_angular_rate_std_radps);
+  s.gps_offset_ned = y_.segment<3>(kGpsOffset);
+  s.gps_offset_variance_ned = covariance_.diagonal().segment<3>(kGpsOffset);
+  s.map_offset_known = mapOffsetPrior().known;
+  s.map_offset_ned = y_.segment<3>(kMapOffset);
+  s.map_offset_variance_ned = covariance_.diagonal().segment<3>(kMapOffset);
   return s;
 }
 

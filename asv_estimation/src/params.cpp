@@ -116,6 +116,7 @@ Mb3dParams loadMb3dParams(asv_common::StrictConfig& c) {
   p.environment_force = loadEnvironmentForceParams(c);
   p.damping_error = loadDampingErrorParams(c);
   p.gps_offset = loadGpsOffsetParams(c);
+  p.map_fix = loadMapFixParams(c);
   return p;
 }
 
@@ -149,6 +150,18 @@ GpsOffsetParams loadGpsOffsetParams(asv_common::StrictConfig& c) {
   return p;
 }
 
+MapFixParams loadMapFixParams(asv_common::StrictConfig& c) {
+  MapFixParams p;
+  p.enabled = c.getBool("map_fix.enabled");
+  p.max_delay_s = c.getDouble("map_fix.max_delay_s", 0.0, 60.0);
+  p.gate_chi2 = c.getDouble("map_fix.gate_chi2", 0.1, 1e6);
+  p.min_variance_m2 = c.getDouble("map_fix.min_variance_m2", 1e-8, 100.0);
+  p.delay_motion_std_mps = c.getDouble("map_fix.delay_motion_std_mps", 0.0, 10.0);
+  p.map_offset_random_walk_m_per_sqrt_s =
+      c.getDouble("map_fix.map_offset_random_walk_m_per_sqrt_s", 0.0, 10.0);
+  return p;
+}
+
 MbcfParams loadMbcfParams(asv_common::StrictConfig& c) {
   MbcfParams p;
   p.frontend = loadFrontendParams(c);
@@ -170,6 +183,7 @@ MbcfParams loadMbcfParams(asv_common::StrictConfig& c) {
   p.environment_force = loadEnvironmentForceParams(c);
   p.damping_error = loadDampingErrorParams(c);
   p.gps_offset = loadGpsOffsetParams(c);
+  p.map_fix = loadMapFixParams(c);
   return p;
 }
 

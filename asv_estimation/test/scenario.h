@@ -119,6 +119,8 @@ inline void feed(Estimator* f, const Event& e) {
     case Sensor::kThrusters:
       f->addThrust(e.thrust);
       break;
+    case Sensor::kMapFix:  // scenarios hold no map fixes (test_map_fixes adds its own)
+      break;
   }
 }
 

@@ -77,6 +77,8 @@ struct Message {
         return compass.header.stamp.toSec();
       case Sensor::kThrusters:
         return thrust.header.stamp.toSec();
+      case Sensor::kMapFix:  // the synthetic runs hold no map fixes
+        break;
     }
     return 0.0;
   }
@@ -142,6 +144,8 @@ const SyntheticRun& syntheticRun() {
           m.thrust.names = {"port", "starboard"};
           m.thrust.thrust = e.thrust.thrust;
           break;
+        case Sensor::kMapFix:
+          break;
       }
       m.setStamp(kEpochS + m.t);
       r.messages.push_back(m);
@@ -181,6 +185,8 @@ void feed(EstimatorAdapter* adapter, const Message& m) {
       break;
     case Sensor::kThrusters:
       adapter->onThrust(m.thrust);
+      break;
+    case Sensor::kMapFix:
       break;
   }
   adapter->takeOdometry();  // as the nodelet does after every message

@@ -225,6 +225,8 @@ Result runFilter(const std::string& kind, const std::function<bool(Message*)>& e
       case Sensor::kThrusters:
         adapter.onThrust(msg.thrust);
         break;
+      case Sensor::kMapFix:  // the synthetic runs hold no map fixes
+        break;
     }
     const nav_msgs::OdometryPtr odom = adapter.takeOdometry();
     if (!odom) continue;

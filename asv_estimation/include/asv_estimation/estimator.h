@@ -17,6 +17,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <deque>
 #include <initializer_list>
 #include <map>
 #include <tuple>
@@ -34,6 +35,29 @@ class Estimator {
   bool addGps(const GpsSample& gps);
   bool addCompass(const CompassSample& compass);
   bool addThrust(const ThrustSample& thrust);
+  /// A registration of a laser sweep to the shore map (beyond the paper; MB3D and MBCF, with
+  /// map_fix.enabled). It measures position + map offset, while GPS measures position + GPS
+  /// offset: against a well-anchored map the GPS offset becomes observable. A sweep is
+  /// registered after it ended, so fixes come late: one behind the filter by up to
+  /// map_fix.max_delay_s is fused at once, its innovation taken at its own stamp with the
+  /// filter's predicted motion since then (model/IMU motion, not the updates) and that motion's
+  /// error (map_fix.delay_motion_std_mps per second) added to its covariance. Refused (and
+  /// counted) when invalid, older than that, ahead of the timeline, before the filter is
+  /// initialized, without a map anchor (anchorMapToCurrentEstimate / setMapOffsetPrior), or
+  /// by a filter that does not fuse map fixes (IC: it has no GPS-offset state).
+  bool addMapFix(const MapFixSample& fix);
+  /// True when addMapFix can fuse (the filter has the states and map_fix.enabled).
+  bool fusesMapFixes() const { return has_map_offset_state_ && map_fix_.enabled; }
+  /// The map was just started from this filter's own poses: its offset is this filter's position
+  /// error now (the offset state becomes a copy of the position error, correlations included).
+  /// Returns false before the filter is initialized (nothing is anchored then).
+  virtual bool anchorMapToCurrentEstimate() { return false; }
+  /// The map comes from earlier sessions: prior of its offset (map = world + offset), NED [m],
+  /// [m^2], e.g. asv_map_anchoring's anchor. Kept across restarts; applied at initialization.
+  void setMapOffsetPrior(const Eigen::Vector3d& offset_ned, const Eigen::Matrix3d& covariance_ned);
+  /// A map of earlier sessions without an anchor: it was built from GPS-based poses, so its
+  /// offset is as uncertain as the GPS offset (gps_offset's stationary standard deviations).
+  virtual void setMapOffsetPriorFromGpsStatistics() {}
   /// Releases every buffered measurement (end of a recording).
   void flush();
 
@@ -66,8 +90,81 @@ class Estimator {
   virtual void processGps(const GpsSample& gps) = 0;
   virtual void processCompass(const CompassSample& compass) = 0;
   virtual void processThrust(const ThrustSample& thrust) = 0;
+  /// `motion_since_fix_ned`: the filter's predicted motion from the fix's stamp to now [m];
+  /// `delay_s`: how far the fix is behind the filter (0 for a fix fused in stamp order).
+  virtual void processMapFix(const MapFixSample& fix, const Eigen::Vector3d& motion_since_fix_ned,
+                             double delay_s);
 
  protected:
+  /// Derived filters with map-offset states call this with their parameters.
+  void enableMapFixes(const MapFixParams& params) {
+    map_fix_ = params;
+    has_map_offset_state_ = true;
+  }
+  /// Predicted (model/IMU) motion of a step, accumulated to bridge late map fixes.
+  void recordMotion(const Eigen::Vector3d& delta_ned) { motion_ned_ += delta_ned; }
+  struct MapOffsetPrior {
+    bool known = false;
+    Eigen::Vector3d mean_ned = Eigen::Vector3d::Zero();            // [m]
+    Eigen::Matrix3d covariance_ned = Eigen::Matrix3d::Identity();  // [m^2]
+  };
+  const MapOffsetPrior& mapOffsetPrior() const { return map_offset_prior_; }
+  void rememberMapOffsetPrior(const MapOffsetPrior& prior) { map_offset_prior_ = prior; }
+  /// Derived filters apply a newly set prior to their state (when initialized).
+  virtual void applyMapOffsetPrior() {}
+
+  /// Map-offset states of MB3D and MBCF: position at `pos`, map offset at `off` (NED, 3 each).
+  /// The prior replaces the offset block and its correlations.
+  template <int Dim>
+  static void setMapOffsetState(const MapOffsetPrior& prior, int off,
+                                Eigen::Matrix<double, Dim, 1>* x,
+                                Eigen::Matrix<double, Dim, Dim>* p) {
+    x->template segment<3>(off) = prior.mean_ned;
+    p->template middleRows<3>(off).setZero();
+    p->template middleCols<3>(off).setZero();
+    p->template block<3, 3>(off, off) = prior.covariance_ned;
+  }
+  /// The map started now from the estimate: offset = estimate - truth = -(position error), so
+  /// its mean is 0, its covariance the position's and its correlations the position's negated.
+  /// (Rows first, then columns: the (off, off) block becomes (-1)(-1) P_pos,pos.)
+  template <int Dim>
+  static void cloneMapOffsetFromPosition(int pos, int off, Eigen::Matrix<double, Dim, 1>* x,
+                                         Eigen::Matrix<double, Dim, Dim>* p) {
+    x->template segment<3>(off).setZero();
+    p->template middleRows<3>(off) = -p->template middleRows<3>(pos);
+    p->template middleCols<3>(off) = -p->template middleCols<3>(pos);
+  }
+  /// Map-fix update skeleton: z = fix + motion since its stamp, predicted position + offset,
+  /// covariance floored and widened by the delay, chi-squared gate. True when it may be fused
+  /// with *innovation, *h and *r.
+  template <int Dim>
+  bool mapFixUpdate(const MapFixSample& fix, const Eigen::Vector3d& motion_since_fix_ned,
+                    double delay_s, const Eigen::Matrix<double, Dim, 1>& x,
+                    const Eigen::Matrix<double, Dim, Dim>& p, int pos, int off,
+                    Eigen::Vector3d* innovation, Eigen::Matrix<double, 3, Dim>* h,
+                    Eigen::Matrix3d* r) {
+    *innovation = fix.position_ned + motion_since_fix_ned - x.template segment<3>(pos) -
+                  x.template segment<3>(off);
+    h->setZero();
+    h->template block<3, 3>(0, pos).setIdentity();
+    h->template block<3, 3>(0, off).setIdentity();
+    *r = 0.5 * (fix.covariance_ned + fix.covariance_ned.transpose());
+    r->diagonal() = r->diagonal().cwiseMax(map_fix_.min_variance_m2);
+    const double motion_std = map_fix_.delay_motion_std_mps * delay_s;
+    r->diagonal().array() += motion_std * motion_std;
+    const Eigen::Matrix3d s = *h * p * h->transpose() + *r;
+    return gateAndRecord<3>(Sensor::kMapFix, *innovation, s, map_fix_.gate_chi2);
+  }
+  /// Standard deviation [m] of the map-offset states before a map is anchored. Unobserved and
+  /// uncorrelated, they change no other state; a covariance without zero blocks stays
+  /// positive definite.
+  static constexpr double kUnanchoredMapStdM = 10.0;
+  /// Process noise of the map offset per step (it may differ by region of the map).
+  double mapOffsetProcessVariance(double dt) const {
+    const double q = map_fix_.map_offset_random_walk_m_per_sqrt_s;
+    return q * q * dt;
+  }
+
   /// Number of thrust values expected per command; a negative value means commands are ignored.
   virtual int expectedThrusterCount() const = 0;
   virtual double maxThrust() const { return 0.0; }
@@ -158,6 +255,12 @@ class Estimator {
     GpsSample gps;
     CompassSample compass;
     ThrustSample thrust;
+    MapFixSample map_fix;
+  };
+  /// Predicted motion accumulated up to a released stamp (for late map fixes).
+  struct MotionSample {
+    double stamp;
+    Eigen::Vector3d motion_ned;
   };
   bool admit(Sensor sensor, double stamp, bool valid);
   void enqueue(double stamp, Pending&& pending);
@@ -165,6 +268,11 @@ class Estimator {
   void dispatch(const Pending& pending);
 
   std::array<SensorCounters, kSensorCount> counters_;
+  bool has_map_offset_state_ = false;  // false: this filter does not fuse map fixes (IC)
+  MapFixParams map_fix_;
+  MapOffsetPrior map_offset_prior_;
+  Eigen::Vector3d motion_ned_ = Eigen::Vector3d::Zero();  // [m] sum of recordMotion()
+  std::deque<MotionSample> motion_history_;               // covers the last max_delay_s
   // Ordered by stamp, then by sensor (equal stamps are fused in a fixed order, whatever their
   // arrival order), then by arrival.
   std::map<std::tuple<double, std::size_t, std::uint64_t>, Pending> buffer_;

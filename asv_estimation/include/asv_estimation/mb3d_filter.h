@@ -2,7 +2,7 @@
 // (antenna lever arm), compass and gyroscope (omega = nu_2 + b_g) as updates. Accelerometers are
 // not used, as in the paper.
 //
-// State x (22) = [eta (6), nu (6), b_g (3), b_e (2), dD (2), b_gps (3)]:
+// State x (25) = [eta (6), nu (6), b_g (3), b_e (2), dD (2), b_gps (3), b_map (3)]:
 //   eta = [north, east, down [m] (NED), roll phi, pitch theta, yaw psi [rad] (ZYX)],
 //   nu  = [u, v, w [m/s], p, q, r [rad/s]] in the body frame (FRD) at the CoG,
 //   b_g = gyroscope bias [rad/s],
@@ -13,7 +13,10 @@
 //         DampingErrorParams), entering Eq. 2 as -(D + diag(dD, 0)) nu_1; zero and frozen when
 //         disabled,
 //   b_gps = slowly varying GPS error north, east, down [m] (first-order Gauss-Markov, see
-//         GpsOffsetParams), added to the predicted fix; zero and frozen when disabled.
+//         GpsOffsetParams), added to the predicted fix; zero and frozen when disabled,
+//   b_map = offset of the shore map (map minus world coordinates, NED) [m], constant up to a
+//         slow random walk, added to the predicted map fix; zero and frozen until a map is
+//         anchored (Estimator::addMapFix).
 // Restoring force: the paper's G_z acts on eta_z measured from the equilibrium, so the model
 // uses g_z = G_z (down - equilibrium_down_m); equilibrium_down_m is the CoG's down coordinate at
 // rest in the world frame (configuration, 0 when the world origin sits at the resting CoG depth).
@@ -30,11 +33,11 @@ namespace asv_estimation {
 
 class Mb3dFilter : public Estimator {
  public:
-  static constexpr int kDim = 22;
+  static constexpr int kDim = 25;
   using StateVector = Eigen::Matrix<double, kDim, 1>;
   using Covariance = Eigen::Matrix<double, kDim, kDim>;
   static constexpr int kPos = 0, kEuler = 3, kLinVel = 6, kAngVel = 9, kBias = 12, kEnvForce = 15,
-                       kDampingError = 17, kGpsOffset = 19;
+                       kDampingError = 17, kGpsOffset = 19, kMapOffset = 22;
 
   explicit Mb3dFilter(const Mb3dParams& params);
 
@@ -46,6 +49,10 @@ class Mb3dFilter : public Estimator {
   void processGps(const GpsSample& gps) override;
   void processCompass(const CompassSample& compass) override;
   void processThrust(const ThrustSample& thrust) override;
+  void processMapFix(const MapFixSample& fix, const Eigen::Vector3d& motion_since_fix_ned,
+                     double delay_s) override;
+  bool anchorMapToCurrentEstimate() override;
+  void setMapOffsetPriorFromGpsStatistics() override;
 
   void initialize(double stamp, const StateVector& x, const Covariance& p);
   const StateVector& x() const { return x_; }
@@ -71,6 +78,7 @@ class Mb3dFilter : public Estimator {
   }
   double maxThrust() const override { return params_.model.max_thrust_n; }
   void reset() override;
+  void applyMapOffsetPrior() override;
 
  private:
   void step(double dt);

@@ -10,16 +10,18 @@
 // held from its sample over the compass interval and integrated by the IMU steps it covers, as
 // omega_c enters the attitude ODE above (not as one jump per compass sample).
 //
-// Translation: EKF on y (13) = [p (NED) [m], nu_1 = (u, v, w) (FRD) [m/s], b_e (north, east) [N],
-// dD (surge, sway) [kg/s], b_gps (NED) [m]] with the translational part of Fossen's model (Eq. 2)
-// driven by the CF attitude and rate:
+// Translation: EKF on y (16) = [p (NED) [m], nu_1 = (u, v, w) (FRD) [m/s], b_e (north, east) [N],
+// dD (surge, sway) [kg/s], b_gps (NED) [m], b_map (NED) [m]] with the translational part of
+// Fossen's model (Eq. 2) driven by the CF attitude and rate:
 //   p_dot = R_hat nu_1,
 //   m nu_1_dot = tau_1 + R_hat^T (b_e, 0) - m omega x nu_1 - (D_1 + diag(dD, 0)) nu_1
 //                - (0, 0, G_z (down - eq)),
 // b_e the environmental force (wind, current, wave drift) as a random walk (EnvironmentForceParams;
 // zero and frozen when disabled), dD the error of Table 1's surge and sway damping as random walks
 // (DampingErrorParams; zero and frozen when disabled), b_gps the slowly varying GPS error as a
-// first-order Gauss-Markov process added to the predicted fix (GpsOffsetParams).
+// first-order Gauss-Markov process added to the predicted fix (GpsOffsetParams), b_map the shore
+// map's offset (map minus world), added to the predicted map fix and frozen until a map is
+// anchored (Estimator::addMapFix).
 // GPS (with lever arm) updates it. Yaw rate comes from the gyro through the CF.
 //
 // Beyond the paper: a horizontal accelerometer bias b_a is indistinguishable from a tilt for
@@ -40,8 +42,9 @@ namespace asv_estimation {
 
 class MbcfFilter : public Estimator {
  public:
-  static constexpr int kDim = 13;
-  static constexpr int kPos = 0, kVel = 3, kEnvForce = 6, kDampingError = 8, kGpsOffset = 10;
+  static constexpr int kDim = 16;
+  static constexpr int kPos = 0, kVel = 3, kEnvForce = 6, kDampingError = 8, kGpsOffset = 10,
+                       kMapOffset = 13;
   using StateVector = Eigen::Matrix<double, kDim, 1>;
   using Covariance = Eigen::Matrix<double, kDim, kDim>;
 
@@ -55,6 +58,10 @@ class MbcfFilter : public Estimator {
   void processGps(const GpsSample& gps) override;
   void processCompass(const CompassSample& compass) override;
   void processThrust(const ThrustSample& thrust) override;
+  void processMapFix(const MapFixSample& fix, const Eigen::Vector3d& motion_since_fix_ned,
+                     double delay_s) override;
+  bool anchorMapToCurrentEstimate() override;
+  void setMapOffsetPriorFromGpsStatistics() override;
 
   void initialize(double stamp, const Eigen::Quaterniond& attitude,
                   const Eigen::Vector3d& gyro_bias, const StateVector& y, const Covariance& p);
@@ -90,8 +97,12 @@ class MbcfFilter : public Estimator {
   }
   double maxThrust() const override { return params_.model.max_thrust_n; }
   void reset() override;
+  void applyMapOffsetPrior() override;
 
  private:
+  template <int N>
+  void applyUpdate(const Eigen::Matrix<double, N, 1>& innovation,
+                   const Eigen::Matrix<double, N, kDim>& h, const Eigen::Matrix<double, N, N>& r);
   void step(double dt);
   /// Keeps D + dD >= min_damping_fraction D (a negative damping would make the model unstable).
   void clampDampingError();

@@ -114,6 +114,21 @@ struct GpsOffsetParams {
   double time_constant_s = 300.0;  // [s] correlation time
 };
 
+/// Registrations of laser sweeps to the shore map as position fixes (beyond the paper). The map
+/// carries an offset (map = world + offset: the GPS error of the poses it was built with), a
+/// constant state of MB3D and MBCF; with GPS (world + GPS offset) beside it, the filter tells
+/// the two offsets apart as far as the map's anchor allows (see Estimator::addMapFix).
+struct MapFixParams {
+  bool enabled = true;                 // false = fixes are refused: the filter without the map
+  double max_delay_s = 5.0;            // [s] fixes older than this (behind the filter) are refused
+  double gate_chi2 = 16.27;            // [-] chi^2(3) at 99.9 %
+  double min_variance_m2 = 0.0025;     // [m^2] floor on the registration's variance (5 cm)
+  double delay_motion_std_mps = 0.05;  // [m/s] error of the predicted motion that bridges a delay
+  // [m/sqrt(s)] how fast the map's offset may differ along the track: the map was built from
+  // poses whose GPS offset drifted, so its regions disagree by decimetres.
+  double map_offset_random_walk_m_per_sqrt_s = 0.005;
+};
+
 /// Model-based 3-D filter.
 struct Mb3dParams {
   FrontendParams frontend;
@@ -129,6 +144,7 @@ struct Mb3dParams {
   EnvironmentForceParams environment_force;
   DampingErrorParams damping_error;
   GpsOffsetParams gps_offset;
+  MapFixParams map_fix;
 };
 
 /// Complementary attitude filter + reduced model-based EKF.
@@ -154,6 +170,7 @@ struct MbcfParams {
   EnvironmentForceParams environment_force;
   DampingErrorParams damping_error;
   GpsOffsetParams gps_offset;
+  MapFixParams map_fix;
 };
 
 /// World frame and output settings of the ROS wrappers (kept ROS-free so that the headless
@@ -181,6 +198,7 @@ MbcfParams loadMbcfParams(asv_common::StrictConfig& config);
 EnvironmentForceParams loadEnvironmentForceParams(asv_common::StrictConfig& config);
 DampingErrorParams loadDampingErrorParams(asv_common::StrictConfig& config);
 GpsOffsetParams loadGpsOffsetParams(asv_common::StrictConfig& config);
+MapFixParams loadMapFixParams(asv_common::StrictConfig& config);
 OutputParams loadOutputParams(asv_common::StrictConfig& config);
 
 }  // namespace asv_estimation

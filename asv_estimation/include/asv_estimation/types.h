@@ -46,8 +46,17 @@ struct ThrustSample {
   std::vector<double> thrust;  // [N]
 };
 
-enum class Sensor : std::size_t { kImu = 0, kGps = 1, kCompass = 2, kThrusters = 3 };
-constexpr std::size_t kSensorCount = 4;
+/// Position of the CoG (base_link) in the shore map's frame (NED axes), from registering a laser
+/// sweep to the map. The map's coordinates are the world's plus the map's offset (the GPS error
+/// its first session built it with): map = world + offset.
+struct MapFixSample {
+  double stamp = 0.0;                                            // [s] of the registered sweep
+  Eigen::Vector3d position_ned = Eigen::Vector3d::Zero();        // [m] in the map frame
+  Eigen::Matrix3d covariance_ned = Eigen::Matrix3d::Identity();  // [m^2] of the registration
+};
+
+enum class Sensor : std::size_t { kImu = 0, kGps = 1, kCompass = 2, kThrusters = 3, kMapFix = 4 };
+constexpr std::size_t kSensorCount = 5;
 const char* sensorName(Sensor sensor);
 
 /// Per-sensor bookkeeping (maps onto asv_msgs/SensorStatus).
@@ -72,6 +81,15 @@ struct NavState {
   Matrix6d pose_covariance = Matrix6d::Identity();
   /// Covariance of [velocity_frd [m/s], angular_velocity_frd [rad/s]].
   Matrix6d twist_covariance = Matrix6d::Identity();
+  /// Estimated GPS offset (fix minus true antenna position) and its variances, NED [m], [m^2];
+  /// zero for filters without that state.
+  Eigen::Vector3d gps_offset_ned = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gps_offset_variance_ned = Eigen::Vector3d::Zero();
+  /// Estimated offset of the shore map (map minus world coordinates) and its variances, NED;
+  /// valid only while map_offset_known (a map has been anchored, see Estimator::addMapFix).
+  bool map_offset_known = false;
+  Eigen::Vector3d map_offset_ned = Eigen::Vector3d::Zero();
+  Eigen::Vector3d map_offset_variance_ned = Eigen::Vector3d::Zero();
 };
 
 }  // namespace asv_estimation

@@ -108,6 +108,31 @@ bool EstimatorAdapter::onThrust(const asv_msgs::ThrusterCommand& msg) {
   return true;
 }
 
+bool EstimatorAdapter::onMapFix(const nav_msgs::Odometry& msg) {
+  auto bare = [](const std::string& frame) {
+    return !frame.empty() && frame[0] == '/' ? frame.substr(1) : frame;
+  };
+  if (bare(msg.header.frame_id) != output_.world_frame_id ||
+      bare(msg.child_frame_id) != output_.base_frame_id)
+    return false;
+  MapFixSample fix;
+  fix.stamp = msg.header.stamp.toSec();
+  const auto& p = msg.pose.pose.position;
+  fix.position_ned = frames::nedFromEnu(Eigen::Vector3d(p.x, p.y, p.z));
+  Eigen::Matrix3d covariance_enu;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) covariance_enu(r, c) = msg.pose.covariance[6 * r + c];
+  fix.covariance_ned = frames::nedCovarianceFromEnu(covariance_enu);
+  filter_->addMapFix(fix);
+  return true;
+}
+
+void EstimatorAdapter::setMapOffsetPrior(const Eigen::Vector3d& offset_enu,
+                                         const Eigen::Matrix3d& covariance_enu) {
+  filter_->setMapOffsetPrior(frames::nedFromEnu(offset_enu),
+                             frames::nedCovarianceFromEnu(covariance_enu));
+}
+
 void EstimatorAdapter::flush() {
   filter_->flush();
 }
@@ -131,6 +156,7 @@ asv_msgs::EstimatorStatusPtr EstimatorAdapter::status(const ros::Time& stamp) co
   for (std::size_t i = 0; i < kSensorCount; ++i) {
     const Sensor sensor = static_cast<Sensor>(i);
     if (sensor == Sensor::kThrusters && !usesThrusters()) continue;
+    if (sensor == Sensor::kMapFix && !usesMapFixes()) continue;
     const SensorCounters& c = filter_->counters(sensor);
     asv_msgs::SensorStatus s;
     s.sensor = sensorName(sensor);

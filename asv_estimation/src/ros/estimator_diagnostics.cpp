@@ -16,6 +16,7 @@ void EstimatorDiagnostics::fill(const EstimatorAdapter& adapter,
   for (std::size_t i = 0; i < kSensorCount; ++i) {
     const Sensor sensor = static_cast<Sensor>(i);
     if (sensor == Sensor::kThrusters && !adapter.usesThrusters()) continue;
+    if (sensor == Sensor::kMapFix && !adapter.usesMapFixes()) continue;
     const SensorCounters& c = filter.counters(sensor);
     Seen& seen = seen_[i];
     if (c.rejected_invalid > seen.rejected_invalid) {
@@ -48,6 +49,7 @@ void EstimatorDiagnostics::fill(const EstimatorAdapter& adapter,
   for (std::size_t i = 0; i < kSensorCount; ++i) {
     const Sensor sensor = static_cast<Sensor>(i);
     if (sensor == Sensor::kThrusters && !adapter.usesThrusters()) continue;
+    if (sensor == Sensor::kMapFix && !adapter.usesMapFixes()) continue;
     const SensorCounters& c = filter.counters(sensor);
     const std::string n = sensorName(sensor);
     stat->add(n + " accepted", c.accepted);

@@ -42,6 +42,18 @@ class EstimatorAdapter {
   bool onGps(const sensor_msgs::NavSatFix& msg);
   bool onCompass(const asv_msgs::CompassHeading& msg);
   bool onThrust(const asv_msgs::ThrusterCommand& msg);
+  /// A registration to the shore map: base_link's pose in the map frame with its covariance, as
+  /// asv_map_maintenance publishes it on icp_odom (the translation and its 3x3 covariance are
+  /// used). False when dropped before the filter: its frames are not the world and base frames
+  /// of this estimator (a map in another frame would shift the boat). See Estimator::addMapFix.
+  bool onMapFix(const nav_msgs::Odometry& msg);
+  /// The map anchor (see Estimator): started now from this estimator's poses, or a prior of the
+  /// map's offset (map minus world coordinates, ENU [m], [m^2]), or the GPS-offset statistics.
+  bool anchorMapToCurrentEstimate() { return filter_->anchorMapToCurrentEstimate(); }
+  void setMapOffsetPrior(const Eigen::Vector3d& offset_enu, const Eigen::Matrix3d& covariance_enu);
+  void setMapOffsetPriorFromGpsStatistics() { filter_->setMapOffsetPriorFromGpsStatistics(); }
+  /// False for filters without map-offset states (IC) or with map_fix.enabled false.
+  bool usesMapFixes() const { return filter_->fusesMapFixes(); }
   /// End of a recording: releases every buffered measurement.
   void flush();
 
