@@ -2,7 +2,8 @@ cmake_minimum_required(VERSION 3.10)
 project(asv_headless)
 
 set(ASV_HEADLESS_DEPS asv_common asv_estimation asv_evaluation asv_laser_assembler
-  asv_map_maintenance asv_msgs geometry_msgs nav_msgs rosbag roslib sensor_msgs tf2 tf2_msgs)
+  asv_map_anchoring asv_map_maintenance asv_msgs geometry_msgs nav_msgs rosbag roslib sensor_msgs tf2
+  tf2_msgs)
 find_package(catkin REQUIRED COMPONENTS ${ASV_HEADLESS_DEPS})
 
 catkin_package(CATKIN_DEPENDS ${ASV_HEADLESS_DEPS})

@@ -17,6 +17,7 @@
   <depend>asv_estimation</depend>
   <depend>asv_evaluation</depend>
   <depend>asv_laser_assembler</depend>
+  <depend>asv_map_anchoring</depend>
   <depend>asv_map_maintenance</depend>
   <depend>asv_msgs</depend>
   <depend>geometry_msgs</depend>

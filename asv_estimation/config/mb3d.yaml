@@ -60,7 +60,7 @@ map_fix:                            # registrations to the shore map as position
   gate_chi2: 16.27                  # [-] chi^2(3) gate at 99.9 % (default 16.27)
   min_variance_m2: 0.0025           # [m^2] floor on the registration's reported variance (default 0.0025)
   delay_motion_std_mps: 0.05        # [m/s] error of the predicted motion bridging a late fix, per s of delay (default 0.05)
-  map_offset_random_walk_m_per_sqrt_s: 0.005  # [m/sqrt(s)] how fast the map's offset may vary along the track (default 0.005)
+  map_offset_random_walk_m_per_sqrt_s: 0.05  # [m/sqrt(s)] how fast the map's offset may vary along the track: its regions were built at different GPS offsets (default 0.05)
 # World frame of the GPS conversion and ROS outputs (read by the ROS wrapper)
 world_frame:
   type: local_enu                   # local_enu | lv95 (Swiss EPSG:2056, as in the paper) | utm (default local_enu)

@@ -286,12 +286,14 @@ void Mb3dFilter::applyMapOffsetPrior() {
     setMapOffsetState<kDim>(mapOffsetPrior(), kMapOffset, &x_, &covariance_);
 }
 
-bool Mb3dFilter::anchorMapToCurrentEstimate() {
+bool Mb3dFilter::anchorMapToCurrentEstimate(const Vector3d& map_minus_own_estimate_ned) {
   if (!initialized_) return false;
   cloneMapOffsetFromPosition<kDim>(kPos, kMapOffset, &x_, &covariance_);
+  x_.segment<3>(kMapOffset) += map_minus_own_estimate_ned;
   // Kept as the prior of a restart (without the correlations, which a restart loses).
   MapOffsetPrior prior;
   prior.known = true;
+  prior.mean_ned = x_.segment<3>(kMapOffset);
   prior.covariance_ned = covariance_.block<3, 3>(kMapOffset, kMapOffset);
   rememberMapOffsetPrior(prior);
   return true;

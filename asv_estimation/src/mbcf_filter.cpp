@@ -188,11 +188,13 @@ void MbcfFilter::applyMapOffsetPrior() {
     setMapOffsetState<kDim>(mapOffsetPrior(), kMapOffset, &y_, &covariance_);
 }
 
-bool MbcfFilter::anchorMapToCurrentEstimate() {
+bool MbcfFilter::anchorMapToCurrentEstimate(const Vector3d& map_minus_own_estimate_ned) {
   if (!initialized_) return false;
   cloneMapOffsetFromPosition<kDim>(kPos, kMapOffset, &y_, &covariance_);
+  y_.segment<3>(kMapOffset) += map_minus_own_estimate_ned;
   MapOffsetPrior prior;  // the prior of a restart (which loses the correlations)
   prior.known = true;
+  prior.mean_ned = y_.segment<3>(kMapOffset);
   prior.covariance_ned = covariance_.block<3, 3>(kMapOffset, kMapOffset);
   rememberMapOffsetPrior(prior);
   return true;

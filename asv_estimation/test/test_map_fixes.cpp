@@ -147,6 +147,7 @@ void checkAnchoredMap(const char* name, const Params& base) {
   const test::Scenario sc = offsetScenario(&offsets);
   Params params = base;
   params.frontend.gps_lever_arm_frd = test::SensorSimulator().lever_frd;
+  params.map_fix.map_offset_random_walk_m_per_sqrt_s = 0.0;  // the simulated map is rigid
   Filter own(params), on_time(params), late(params);
   const Outcome without = run(&own, sc, offsets, false, 0.0, Anchor::kPrior);
   const Outcome with = run(&on_time, sc, offsets, true, 0.0, Anchor::kPrior);

@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstdio>
 #include <deque>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -27,6 +28,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "asv_estimation/frames.h"
 #include "asv_estimation/ros/estimator_adapter.h"
 #include "asv_estimation/ros/static_mounts.h"
 #include "asv_evaluation/file_io.h"
@@ -35,6 +37,7 @@
 #include "asv_laser_assembler/assembler_config.h"
 #include "asv_laser_assembler/laser_assembler.h"
 #include "asv_laser_assembler/ros/conversions.h"
+#include "asv_map_anchoring/anchor_file.h"
 #include "asv_map_maintenance/map_io.h"
 #include "asv_map_maintenance/map_maintainer.h"
 #include "asv_map_maintenance/params.h"
@@ -79,6 +82,37 @@ Eigen::Isometry3d isometryOf(const ae::TrajectorySample& s) {
   return pose;
 }
 
+/// The anchor sidecar of a continued map, refused (naming the file) when it belongs to another
+/// frame or datum than the map's and the estimators' (it would shift the boat silently).
+asv_map_anchoring::AnchorRecord readMapAnchor(const std::string& path, const std::string& map_frame,
+                                              const asv_estimation::OutputParams& world) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (!in) throw std::runtime_error(path + ": cannot read the map's anchor file");
+  const asv_map_anchoring::AnchorRecord r = asv_map_anchoring::parseAnchorYaml(text.str(), path);
+  if (r.frame_id != map_frame)
+    throw std::runtime_error(path + ": anchor of frame '" + r.frame_id + "', but the map is in '" +
+                             map_frame + "'");
+  std::istringstream datum(r.datum);
+  std::string kind;
+  double lat = 0.0, lon = 0.0, height = 0.0;
+  const bool same = static_cast<bool>(datum >> kind >> lat >> lon >> height) && kind == "ENU" &&
+                    world.world_frame_type == "local_enu" &&
+                    std::abs(lat - world.datum_latitude_deg) < 1e-7 &&
+                    std::abs(lon - world.datum_longitude_deg) < 1e-7 &&
+                    std::abs(height - world.datum_height_m) < 1e-3;
+  if (!same) {
+    std::ostringstream expected;
+    expected << std::setprecision(10) << world.world_frame_type << " at "
+             << world.datum_latitude_deg << " " << world.datum_longitude_deg << " "
+             << world.datum_height_m;
+    throw std::runtime_error(path + ": anchor datum '" + r.datum +
+                             "' is not the estimators' world frame (" + expected.str() + ")");
+  }
+  return r;
+}
+
 }  // namespace
 
 void loadProcessConfig(const std::string& path, ProcessOptions* o) {
@@ -96,6 +130,8 @@ void loadProcessConfig(const std::string& path, ProcessOptions* o) {
   o->scan_pose_margin_s = c.getDouble("laser.scan_pose_margin_s", 0.0, 5.0);
   o->map_enabled = c.getBool("map.enabled");
   o->map_config = c.getString("map.config");
+  o->map_feedback = c.getBool("map.feedback");
+  o->compare_without_map = c.getBool("evaluation.compare_without_map");
   o->truth_source = c.getString("evaluation.truth", {"odometry", "prism", "none"});
   const std::vector<double> lever = c.getDoubleVector("evaluation.prism_lever_arm", 3, -10.0, 10.0);
   if (lever.size() == 3) o->prism_lever_arm = Eigen::Vector3d(lever[0], lever[1], lever[2]);
@@ -159,6 +195,11 @@ ProcessSummary BagProcessor::run() {
     std::unique_ptr<asv_estimation::EstimatorAdapter> adapter;
     ae::Trajectory trajectory;
     std::size_t odometry_count = 0;
+    bool fed_by_map = false;      // receives the accepted registrations as map fixes
+    bool without_map = false;     // the copy that never does ("<name>_own"): not in the bag
+    std::ostringstream offsets;   // online GPS and map offsets, 1 Hz (fed filters)
+    double last_offset_t = -1.0;  // [s]
+    std::uint64_t fixes_at_last_offset = 0;
   };
   std::vector<Filter> filters;
   Filter* pose_source = nullptr;
@@ -170,7 +211,18 @@ ProcessSummary BagProcessor::run() {
     f.adapter.reset(new asv_estimation::EstimatorAdapter(
         name, defaultConfig(given, "asv_estimation", name + ".yaml"), lookup));
     f.trajectory = ae::Trajectory(name);
+    f.fed_by_map = o.map_enabled && o.map_feedback && f.adapter->usesMapFixes();
+    const bool copy = f.fed_by_map && o.compare_without_map;
     filters.push_back(std::move(f));
+    if (copy) {
+      Filter own;
+      own.name = name + "_own";
+      own.adapter.reset(new asv_estimation::EstimatorAdapter(
+          name, defaultConfig(given, "asv_estimation", name + ".yaml"), lookup));
+      own.trajectory = ae::Trajectory(own.name);
+      own.without_map = true;
+      filters.push_back(std::move(own));
+    }
   }
   for (Filter& f : filters)
     if (f.name == o.pose_source) pose_source = &f;
@@ -209,6 +261,31 @@ ProcessSummary BagProcessor::run() {
     c.finish();
     maintainer.reset(new mm::MapMaintainer(params));
     if (!o.previous_map.empty()) maintainer->loadMap(o.previous_map);  // throws naming the file
+  }
+  // The anchor of a continued map: asv_map_anchoring's sidecar when it exists, else the GPS-offset
+  // statistics (the map was built from GPS-based poses). A new map is anchored when it starts.
+  std::string anchor_note = "new map: anchored to the pose source's estimate when it started";
+  if (maintainer && !o.previous_map.empty()) {
+    const std::string anchor_path = asv_map_anchoring::anchorSidecarPath(o.previous_map);
+    struct stat st;
+    if (::stat(anchor_path.c_str(), &st) == 0) {
+      const asv_map_anchoring::AnchorRecord anchor =
+          readMapAnchor(anchor_path, laser_frames.fixed_frame, filters.front().adapter->output());
+      for (Filter& f : filters)
+        if (f.fed_by_map) f.adapter->setMapOffsetPrior(anchor.anchor_m, anchor.covariance_m2);
+      std::ostringstream note;
+      note << std::setprecision(3) << "anchor from `" << anchor_path << "`: ("
+           << anchor.anchor_m.x() << ", " << anchor.anchor_m.y() << ", " << anchor.anchor_m.z()
+           << ") m, std (" << std::sqrt(anchor.covariance_m2(0, 0)) << ", "
+           << std::sqrt(anchor.covariance_m2(1, 1)) << ", " << std::sqrt(anchor.covariance_m2(2, 2))
+           << ") m";
+      anchor_note = note.str();
+    } else {
+      for (Filter& f : filters)
+        if (f.fed_by_map) f.adapter->setMapOffsetPriorFromGpsStatistics();
+      anchor_note = "no anchor file beside the map (" + anchor_path +
+                    "): its offset taken as uncertain as the GPS offset";
+    }
   }
 
   // ---- Outputs.
@@ -251,8 +328,16 @@ ProcessSummary BagProcessor::run() {
         ++sweeps_refused;
         continue;
       }
-      const mm::SweepOutcome out =
-          maintainer->processSweep(std::move(map_sweep), isometryOf(prior));
+      Eigen::Isometry3d prior_pose = isometryOf(prior);
+      if (pose_source->fed_by_map) {
+        // The estimator carries the map's offset and fuses the registrations: its map-frame pose
+        // is the prior, and the maintainer's own correction must not be added on top of it.
+        const asv_estimation::NavState st = pose_source->adapter->filter().state();
+        if (st.map_offset_known)
+          prior_pose.translation() += asv_estimation::frames::enuFromNed(st.map_offset_ned);
+        maintainer->correctPose(Eigen::Isometry3d::Identity(), Eigen::Isometry3d::Identity());
+      }
+      const mm::SweepOutcome out = maintainer->processSweep(std::move(map_sweep), prior_pose);
       if (!out.processed) {
         ++sweeps_refused;
         ++rejection_reasons["refused: " + out.error];
@@ -260,6 +345,8 @@ ProcessSummary BagProcessor::run() {
       }
       if (out.map_initialised) {
         map_started_at_s = cloud->header.stamp.toSec();
+        for (Filter& f : filters)
+          if (f.fed_by_map) f.adapter->anchorMapToEstimateOf(pose_source->adapter->filter());
         continue;
       }
       if (!out.registration.accepted) {
@@ -277,7 +364,7 @@ ProcessSummary BagProcessor::run() {
                           << p.z() << ',' << c(0, 0) << ',' << c(0, 1) << ',' << c(0, 2) << ','
                           << c(1, 1) << ',' << c(1, 2) << ',' << c(2, 2) << '\n';
       }
-      if (o.write_bag) {
+      {
         nav_msgs::Odometry icp;
         icp.header.stamp = cloud->header.stamp;
         icp.header.frame_id = laser_frames.fixed_frame;
@@ -294,7 +381,10 @@ ProcessSummary BagProcessor::run() {
         for (int r = 0; r < 6; ++r)
           for (int k = 0; k < 6; ++k)
             icp.pose.covariance[6 * r + k] = out.registration.covariance(r, k);
-        output.write("/icp_odom", icp.header.stamp, icp);
+        // Fused at once: the filters are ahead of the sweep's stamp, and bridge the delay.
+        for (Filter& f : filters)
+          if (f.fed_by_map) f.adapter->onMapFix(icp);
+        if (o.write_bag) output.write("/icp_odom", icp.header.stamp, icp);
       }
     }
   };
@@ -310,11 +400,36 @@ ProcessSummary BagProcessor::run() {
       processSweeps();
     }
   };
+  // The filter's online GPS offset and map offset (ENU), 1 Hz, in the columns of
+  // asv_map_anchoring's states CSV so that plot_offsets.py draws either.
+  auto recordOffsets = [&](Filter* f, double t) {
+    namespace fr = asv_estimation::frames;
+    const asv_estimation::NavState st = f->adapter->filter().state();
+    const std::uint64_t fixes =
+        f->adapter->filter().counters(asv_estimation::Sensor::kMapFix).accepted;
+    if (f->last_offset_t < 0.0)
+      f->offsets << "t,offset_x,offset_y,offset_z,offset_std_x,offset_std_y,offset_std_z,"
+                    "map_offset_x,map_offset_y,map_offset_z,map_offset_std_x,map_offset_std_y,"
+                    "map_offset_std_z,registrations\n"
+                 << std::setprecision(12);
+    const Eigen::Vector3d g = fr::enuFromNed(st.gps_offset_ned);
+    const Eigen::Vector3d gs = fr::enuFromNed(st.gps_offset_variance_ned).cwiseAbs().cwiseSqrt();
+    const Eigen::Vector3d m = fr::enuFromNed(st.map_offset_ned);
+    const Eigen::Vector3d ms = fr::enuFromNed(st.map_offset_variance_ned).cwiseAbs().cwiseSqrt();
+    f->offsets << t;
+    for (const Eigen::Vector3d* v : {&g, &gs, &m, &ms})
+      f->offsets << ',' << v->x() << ',' << v->y() << ',' << v->z();
+    f->offsets << ',' << (fixes - f->fixes_at_last_offset) << '\n';
+    f->last_offset_t = t;
+    f->fixes_at_last_offset = fixes;
+  };
   auto drain = [&](Filter& f) {
     while (nav_msgs::OdometryPtr odom = f.adapter->takeOdometry()) {
       ++f.odometry_count;
       const ae::TrajectorySample s = ae::trajectorySampleFromOdometry(*odom);
       f.trajectory.append(s);
+      if (f.fed_by_map && s.t >= f.last_offset_t + 1.0) recordOffsets(&f, s.t);
+      if (f.without_map) continue;
       if (o.write_bag) output.write("/" + f.name + "/odometry", odom->header.stamp, *odom);
       if (&f != pose_source) continue;
       if (o.write_bag) {
@@ -404,7 +519,8 @@ ProcessSummary BagProcessor::run() {
     if (o.write_bag && bag_time - last_status_time >= 1.0) {
       last_status_time = bag_time;
       for (Filter& f : filters)
-        output.write("/" + f.name + "/status", m.getTime(), *f.adapter->status(m.getTime()));
+        if (!f.without_map)
+          output.write("/" + f.name + "/status", m.getTime(), *f.adapter->status(m.getTime()));
     }
     if (o.show_progress && messages % 2000 == 0) {
       const auto now = std::chrono::steady_clock::now();
@@ -439,6 +555,8 @@ ProcessSummary BagProcessor::run() {
     ae::writeTum(o.output_dir + "/trajectories/" + f.name + ".tum", f.trajectory);
     ae::writeFileAtomically(o.output_dir + "/trajectories/" + f.name + ".csv",
                             ae::toTrajectoryCsv(f.trajectory));
+    if (f.fed_by_map)
+      ae::writeFileAtomically(o.output_dir + "/online_offsets_" + f.name + ".csv", f.offsets.str());
   }
   ae::Trajectory truth("ground_truth");
   if (o.truth_source == "odometry") {
@@ -545,6 +663,18 @@ ProcessSummary BagProcessor::run() {
       md << "; median correction " << ae::quantile(icp_correction_m, 0.5) << " m";
     md << ".\n";
     for (const auto& r : rejection_reasons) md << "- " << r.second << " x " << r.first << "\n";
+    md << "\nMap fixes (accepted registrations fused online; " << anchor_note << "):";
+    bool any_fed = false;
+    for (const Filter& f : filters) {
+      if (!f.fed_by_map) continue;
+      const auto& c = f.adapter->filter().counters(asv_estimation::Sensor::kMapFix);
+      md << (any_fed ? "," : "") << " " << f.name << " " << c.accepted << " fused, "
+         << c.rejected_gate << " gated, " << (c.rejected_invalid + c.rejected_out_of_order)
+         << " refused";
+      any_fed = true;
+    }
+    md << (any_fed ? "" : " none (map.feedback false, or no filter with a map-offset state)")
+       << ".\n";
   }
   if (o.write_bag) {
     output.close();

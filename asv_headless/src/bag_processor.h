@@ -22,8 +22,12 @@ struct ProcessOptions {
   std::string assembler_config;      // [path] "" = package default
   double scan_pose_margin_s = 0.05;  // [s] a scan waits until poses cover it by this much
   bool map_enabled = true;
-  std::string map_config;                           // [path] "" = package default
-  std::string truth_source;                         // odometry | prism | none
+  std::string map_config;  // [path] "" = package default
+  // Accepted registrations are fused by the estimators that can (MB3D, MBCF) as map fixes;
+  // the map's anchor comes from <previous_map>.anchor.yaml when present.
+  bool map_feedback = false;
+  bool compare_without_map = true;  // also run each fed filter without fixes ("<name>_own")
+  std::string truth_source;         // odometry | prism | none
   Eigen::Vector3d prism_lever_arm{0.0, 0.0, 1.16};  // [m] in base_link
   double discontinuity_period_s = 0.0;              // [s] 0 = each filter's own samples
   bool write_bag = true;

@@ -80,6 +80,20 @@ class ProcessBag : public ::testing::Test {
           0)
           << readFile(kWork + out + ".txt");
     }
+    // The same mission with the registrations fed back into MB3D and MBCF (map.feedback).
+    std::string fed = readFile(config());
+    const std::string off = "feedback: false";
+    ASSERT_NE(fed.find(off), std::string::npos) << config() << " has no map.feedback: false";
+    fed.replace(fed.find(off), off.size(), "feedback: true ");
+    {
+      std::ofstream out(kWork + "/fed.yaml");
+      out << fed;
+    }
+    ASSERT_EQ(run(std::string(PROCESS_BAG_EXECUTABLE) + " --quiet --config " + kWork +
+                  "/fed.yaml --input " + kWork + "/mission.bag --output " + kWork + "/fed > " +
+                  kWork + "/fed.txt 2>&1"),
+              0)
+        << readFile(kWork + "/fed.txt");
   }
 };
 
@@ -136,6 +150,58 @@ TEST_F(ProcessBag, SameInputGivesSameOutputBytes) {
     EXPECT_FALSE(a.empty()) << file;
     EXPECT_TRUE(a == b) << file << " differs between two runs";
   }
+}
+
+// map.feedback: the accepted registrations reach MB3D and MBCF as map fixes (a new map, anchored
+// to MBCF's estimate when it started), their online offsets are written, and each fed filter's
+// "_own" copy is byte for byte the filter of the run without feedback: with the map off the
+// results are the filters' own. On a map started by the session itself the fixes carry no
+// absolute information (its offset is the session's own error): the fed filters must stay
+// within 25 % of their own position error.
+TEST_F(ProcessBag, MapFeedbackFusesRegistrationsAndKeepsTheFiltersOwnRun) {
+  const std::string summary = readFile(kWork + "/fed/summary.md");
+  std::smatch match;
+  ASSERT_TRUE(std::regex_search(summary, match, std::regex("mbcf (\\d+) fused, (\\d+) gated")))
+      << summary;
+  std::printf("MBCF map fixes: %s fused, %s gated\n", match[1].str().c_str(),
+              match[2].str().c_str());
+  EXPECT_GE(std::stoi(match[1]), 3);
+  for (const std::string f : {"mb3d", "mbcf"}) {
+    // The first line names the series; the samples must agree to the byte.
+    auto samples = [](const std::string& tum) { return tum.substr(tum.find('\n')); };
+    const std::string own = readFile(kWork + "/fed/trajectories/" + f + "_own.tum");
+    ASSERT_FALSE(own.empty()) << f;
+    EXPECT_TRUE(samples(own) == samples(readFile(kWork + "/a/trajectories/" + f + ".tum")))
+        << f << "_own differs from " << f << " without feedback";
+    EXPECT_FALSE(readFile(kWork + "/fed/trajectories/" + f + ".tum") == own)
+        << f << ": the fixes changed nothing";
+  }
+  EXPECT_TRUE(readFile(kWork + "/fed/trajectories/ic.tum") ==
+              readFile(kWork + "/a/trajectories/ic.tum"))
+      << "IC has no map-offset state: the fixes must not reach it";
+  auto m = readMetrics(kWork + "/fed/metrics.csv");
+  for (const std::string f : {"mb3d", "mbcf"}) {
+    const double fed = median(m["e_pos"][f]), own = median(m["e_pos"][f + "_own"]);
+    std::printf("%s: median e_pos %.3f m with map fixes, %.3f m without\n", f.c_str(), fed, own);
+    EXPECT_LE(fed, 1.25 * own) << f;
+  }
+  std::ifstream offsets(kWork + "/fed/online_offsets_mbcf.csv");
+  std::string line;
+  ASSERT_TRUE(std::getline(offsets, line));
+  EXPECT_EQ(line.rfind("t,offset_x,offset_y,offset_z,", 0), 0u) << line;
+  int rows = 0, anchored_rows = 0;
+  while (std::getline(offsets, line)) {
+    std::vector<double> v;
+    std::stringstream row(line);
+    std::string cell;
+    while (std::getline(row, cell, ',')) v.push_back(std::stod(cell));
+    ASSERT_EQ(v.size(), 14u) << line;
+    for (double x : v) ASSERT_TRUE(std::isfinite(x)) << line;
+    ++rows;
+    if (v[10] < 5.0) ++anchored_rows;  // map-offset std below the unanchored placeholder
+  }
+  EXPECT_GE(rows, 100) << "1 Hz over a 150 s mission";
+  EXPECT_GE(anchored_rows, 50) << "the map is anchored once it starts";
 }
 
 TEST(ProcessBagInput, RefusesABagWithoutGpsNamingTheTopic) {

@@ -13,10 +13,12 @@ laser:
 map:
   enabled: true                    # ICP + dynamic probability on every sweep (default true; needs the laser)
   config: ""                       # [path] map YAML (default: asv_map_maintenance/config/map_maintenance.yaml)
+  feedback: false                  # estimators with a map-offset state (mb3d, mbcf) fuse accepted registrations as map fixes, anchored by <previous map>.anchor.yaml (default false: no gain on the demo, see docs/results.md)
 evaluation:
   truth: odometry                  # odometry (/ground_truth/odometry) | prism (/ground_truth/prism) | none (default odometry)
   prism_lever_arm: [0.0, 0.0, 1.16]  # [m] prism in base_link, used with truth: prism (default [0, 0, 1.16])
   discontinuity_period_s: 0.0      # [s] common grid for Eq. 7-9; 0 = each filter's own samples (default 0)
+  compare_without_map: true        # also run each map-fed filter without map fixes, as "<name>_own" (trajectories and evaluation only) (default true)
 output:
   write_bag: true                  # write <output>/output.bag (odometry, TF, sweeps, corrected poses) (default true)
   bag_sweeps: true                 # include the sweeps (PointCloud2) in output.bag (default true)

@@ -50,8 +50,14 @@ class Estimator {
   bool fusesMapFixes() const { return has_map_offset_state_ && map_fix_.enabled; }
   /// The map was just started from this filter's own poses: its offset is this filter's position
   /// error now (the offset state becomes a copy of the position error, correlations included).
-  /// Returns false before the filter is initialized (nothing is anchored then).
-  virtual bool anchorMapToCurrentEstimate() { return false; }
+  /// When another filter's poses built it, `map_minus_own_estimate_ned` [m] is that filter's
+  /// position minus this one's, added to the offset. Returns false before the filter is
+  /// initialized (nothing is anchored then).
+  virtual bool anchorMapToCurrentEstimate(
+      const Eigen::Vector3d& map_minus_own_estimate_ned = Eigen::Vector3d::Zero()) {
+    (void)map_minus_own_estimate_ned;
+    return false;
+  }
   /// The map comes from earlier sessions: prior of its offset (map = world + offset), NED [m],
   /// [m^2], e.g. asv_map_anchoring's anchor. Kept across restarts; applied at initialization.
   void setMapOffsetPrior(const Eigen::Vector3d& offset_ned, const Eigen::Matrix3d& covariance_ned);

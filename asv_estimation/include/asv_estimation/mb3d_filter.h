@@ -51,7 +51,8 @@ class Mb3dFilter : public Estimator {
   void processThrust(const ThrustSample& thrust) override;
   void processMapFix(const MapFixSample& fix, const Eigen::Vector3d& motion_since_fix_ned,
                      double delay_s) override;
-  bool anchorMapToCurrentEstimate() override;
+  bool anchorMapToCurrentEstimate(
+      const Eigen::Vector3d& map_minus_own_estimate_ned = Eigen::Vector3d::Zero()) override;
   void setMapOffsetPriorFromGpsStatistics() override;
 
   void initialize(double stamp, const StateVector& x, const Covariance& p);

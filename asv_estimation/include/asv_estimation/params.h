@@ -125,8 +125,8 @@ struct MapFixParams {
   double min_variance_m2 = 0.0025;     // [m^2] floor on the registration's variance (5 cm)
   double delay_motion_std_mps = 0.05;  // [m/s] error of the predicted motion that bridges a delay
   // [m/sqrt(s)] how fast the map's offset may differ along the track: the map was built from
-  // poses whose GPS offset drifted, so its regions disagree by decimetres.
-  double map_offset_random_walk_m_per_sqrt_s = 0.005;
+  // poses whose GPS offset drifted, so its regions disagree by decimetres to a metre.
+  double map_offset_random_walk_m_per_sqrt_s = 0.05;
 };
 
 /// Model-based 3-D filter.

@@ -127,6 +127,12 @@ bool EstimatorAdapter::onMapFix(const nav_msgs::Odometry& msg) {
   return true;
 }
 
+bool EstimatorAdapter::anchorMapToEstimateOf(const Estimator& map_builder) {
+  if (!map_builder.initialized() || !filter_->initialized()) return false;
+  return filter_->anchorMapToCurrentEstimate(map_builder.state().position_ned -
+                                             filter_->state().position_ned);
+}
+
 void EstimatorAdapter::setMapOffsetPrior(const Eigen::Vector3d& offset_enu,
                                          const Eigen::Matrix3d& covariance_enu) {
   filter_->setMapOffsetPrior(frames::nedFromEnu(offset_enu),

@@ -50,6 +50,8 @@ class EstimatorAdapter {
   /// The map anchor (see Estimator): started now from this estimator's poses, or a prior of the
   /// map's offset (map minus world coordinates, ENU [m], [m^2]), or the GPS-offset statistics.
   bool anchorMapToCurrentEstimate() { return filter_->anchorMapToCurrentEstimate(); }
+  /// The map was just started from the poses of `map_builder` (another estimator of this run).
+  bool anchorMapToEstimateOf(const Estimator& map_builder);
   void setMapOffsetPrior(const Eigen::Vector3d& offset_enu, const Eigen::Matrix3d& covariance_enu);
   void setMapOffsetPriorFromGpsStatistics() { filter_->setMapOffsetPriorFromGpsStatistics(); }
   /// False for filters without map-offset states (IC) or with map_fix.enabled false.
