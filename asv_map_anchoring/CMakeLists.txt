@@ -33,7 +33,7 @@ target_link_libraries(anchor_session ${PROJECT_NAME} ${catkin_LIBRARIES})
 target_compile_definitions(anchor_session PRIVATE
   ASV_MAP_ANCHORING_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
 
-catkin_install_python(PROGRAMS scripts/plot_offsets.py scripts/anchoring_errors.py
+catkin_install_python(PROGRAMS scripts/plot_offsets.py scripts/anchoring_errors.py scripts/anchor_bound.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(TARGETS ${PROJECT_NAME}

@@ -46,6 +46,22 @@ for session in "${sessions[@]}"; do
   previous_anchor=(--anchor-in "$out/map.pcd.anchor.yaml")
 done
 
+# Beyond the paper: the third session again with the accepted registrations fused online by MB3D
+# and MBCF (map.feedback), against the April map and its anchor; "<filter>_own" are the same
+# filters without the fixes (the results of the run above, byte for byte).
+fed="$results/october2014_map_fed"
+mkdir -p "$fed/figures"
+sed '0,/^  feedback: false/s//  feedback: true/' "$(rospack find launch_files)/config/headless.yaml" \
+  > "$fed/headless.yaml"
+grep -q '^  feedback: true' "$fed/headless.yaml"
+echo "demo: the October 2014 session with the map fed back into the estimators"
+rosrun asv_headless process_bag --config "$fed/headless.yaml" --input "$results/october2014/mission.bag" \
+  --output "$fed" --previous-map "$results/april/map.pcd" --quiet > /dev/null
+rosrun asv_map_anchoring plot_offsets.py "$fed/online_offsets_mbcf.csv" \
+  --gps "$fed/trajectories/gps.tum" --truth "$fed/trajectories/ground_truth.tum" \
+  --title "GPS offset: estimated online by MBCF with map fixes vs true" \
+  --out "$fed/figures/online_gps_offsets.png"
+
 # The pole experiment (paper Section 3.2, Fig. 6): thrusters off, rocking in the waves, the
 # reflective pole 9-12 m ahead; assemblies with each filter's poses, the 2D baseline (MBCF without
 # roll and pitch) and the truth.
@@ -88,6 +104,21 @@ tmp="$(mktemp "$results/.summary.XXXXXX")"
     echo "Figures: \`$session/figures/\` (top_view.png, metrics_boxplot.png, map_top_view.png,"
     echo "mission_truth_and_gps.png, gps_offsets.png); trajectories: \`$session/trajectories/\`."
   done
+  echo
+  echo "## October 2014 with the map fed back online (map.feedback)"
+  echo
+  grep -E '^Map fixes' "$fed/summary.md" || true
+  echo
+  rosrun asv_map_anchoring anchoring_errors.py --truth "$fed/trajectories/ground_truth.tum" \
+    "gps=$fed/trajectories/gps.tum" "mb3d_own=$fed/trajectories/mb3d_own.tum" \
+    "mbcf_own=$fed/trajectories/mbcf_own.tum" "mb3d=$fed/trajectories/mb3d.tum" \
+    "mbcf=$fed/trajectories/mbcf.tum"
+  echo
+  echo "Figure: \`october2014_map_fed/figures/online_gps_offsets.png\`."
+  echo
+  echo "### The best anchor the sessions' GPS allows (asv_map_anchoring/scripts/anchor_bound.py)"
+  echo
+  rosrun asv_map_anchoring anchor_bound.py "${sessions[@]/#/$results/}"
   echo
   echo "## Pole experiment (pole_drift.yaml, 100 s, thrusters off)"
   echo

@@ -26,7 +26,8 @@ namespace {
       << "process_bag: " << error << "\n"
       << "usage: process_bag --input BAG --output DIR [--config YAML] [--previous-map PCD]\n"
          "  --config        headless configuration (default: launch_files/config/headless.yaml)\n"
-         "  --previous-map  map.pcd of an earlier session to continue (months-apart sessions)\n"
+         "  --previous-map  map.pcd of an earlier session to continue (months-apart sessions);\n"
+         "                  with map.feedback its sidecar <PCD>.anchor.yaml anchors the map\n"
          "  --quiet         no progress line\n";
   std::exit(2);
 }

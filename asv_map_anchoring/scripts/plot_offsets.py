@@ -2,9 +2,10 @@
 """Plot the GPS offset estimated by anchor_session against the true one (issue 10 figure).
 
 usage: plot_offsets.py STATES.csv [--gps GPS.tum --truth TRUTH.tum] [--out offsets.png]
-                       [--window 10]
+                       [--window 10] [--title TEXT]
 
-STATES.csv is anchor_session's --states-out file. With --gps and --truth (TUM, same world
+STATES.csv is anchor_session's --states-out file, or process_bag's online_offsets_<filter>.csv
+(same columns: the filter's online estimate with map.feedback). With --gps and --truth (TUM, same world
 frame, base_link) the true offset is gps - truth at every fix (dots) and its moving mean over
 --window seconds (line: the white noise averaged out), shown against the estimate with its 2-sigma
 band. Without them only the estimate is plotted. The figure is written atomically.
@@ -33,6 +34,7 @@ def main():
     parser.add_argument("--gps")
     parser.add_argument("--truth")
     parser.add_argument("--out", default="offsets.png")
+    parser.add_argument("--title", default="GPS offset: estimated (anchor smoother) vs true")
     parser.add_argument("--window", type=float, default=10.0,
                         help="[s] moving-mean window of GPS - truth (removes the white noise)")
     args = parser.parse_args()
@@ -73,7 +75,7 @@ def main():
         axis.grid(True, alpha=0.3)
     axes[0].legend(loc="upper right", fontsize="small", ncol=2)
     axes[-1].set_xlabel("time since session start [s]")
-    fig.suptitle("GPS offset: estimated (anchor smoother) vs true")
+    fig.suptitle(args.title)
     fig.tight_layout()
     out_dir = os.path.dirname(os.path.abspath(args.out))
     fd, tmp = tempfile.mkstemp(suffix=".png", dir=out_dir)
