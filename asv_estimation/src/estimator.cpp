@@ -160,6 +160,11 @@ void Estimator::setMapOffsetPrior(const Eigen::Vector3d& offset_ned,
   applyMapOffsetPrior();
 }
 
+void Estimator::setMapOffsetPriorFromGpsStatistics() {
+  const double h = gps_offset_.horizontal_std_m, v = gps_offset_.vertical_std_m;
+  setMapOffsetPrior(Eigen::Vector3d::Zero(), Eigen::Vector3d(h * h, h * h, v * v).asDiagonal());
+}
+
 bool Estimator::addMapFix(const MapFixSample& fix) {
   SensorCounters& c = mutableCounters(Sensor::kMapFix);
   bool valid = fusesMapFixes() && std::isfinite(fix.stamp) && fix.position_ned.allFinite() &&

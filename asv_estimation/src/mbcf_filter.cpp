@@ -20,7 +20,7 @@ Vector3d linearDamping(const MbcfFilter::StateVector& y, const BoatModelParams& 
 
 MbcfFilter::MbcfFilter(const MbcfParams& params)
     : Estimator(params.frontend), params_(params), thrust_(params.model.command_timeout_s) {
-  enableMapFixes(params.map_fix);
+  enableMapFixes(params.map_fix, params.gps_offset);
 }
 
 void MbcfFilter::reset() {
@@ -105,32 +105,13 @@ void MbcfFilter::step(double dt) {
   const StateVector ydot = derivative(y_, r, omega_, force, m);
   y_ += dt * ydot;
   recordMotion(dt * ydot.segment<3>(kPos));
-  const GpsOffsetParams& offset = params_.gps_offset;
-  const double offset_decay = offset.enabled ? std::exp(-dt / offset.time_constant_s) : 1.0;
-  if (offset.enabled) {  // exact discretization of b_dot = -b / tau
-    y_.segment<3>(kGpsOffset) *= offset_decay;
-    f.block<3, 3>(kGpsOffset, kGpsOffset) = offset_decay * Matrix3d::Identity();
-  }
+  const double offset_decay = decayGpsOffset<kDim>(params_.gps_offset, dt, kGpsOffset, &y_, &f);
   covariance_ = f * covariance_ * f.transpose();
   covariance_.diagonal().segment<3>(kVel).array() +=
       m.force_noise_density * m.force_noise_density * dt / (m.mass_kg * m.mass_kg);
-  const EnvironmentForceParams& env = params_.environment_force;
-  if (env.enabled)
-    covariance_.diagonal().segment<2>(kEnvForce).array() +=
-        env.random_walk_n_per_sqrt_s * env.random_walk_n_per_sqrt_s * dt;
-  const DampingErrorParams& damping = params_.damping_error;
-  if (damping.enabled)
-    covariance_.diagonal().segment<2>(kDampingError) +=
-        damping.random_walk_kgps_per_sqrt_s.cwiseProduct(damping.random_walk_kgps_per_sqrt_s) * dt;
-  if (offset.enabled) {
-    const double keep = 1.0 - offset_decay * offset_decay;
-    covariance_.diagonal().segment<2>(kGpsOffset).array() +=
-        offset.horizontal_std_m * offset.horizontal_std_m * keep;
-    covariance_(kGpsOffset + 2, kGpsOffset + 2) +=
-        offset.vertical_std_m * offset.vertical_std_m * keep;
-  }
-  if (mapOffsetPrior().known)
-    covariance_.diagonal().segment<3>(kMapOffset).array() += mapOffsetProcessVariance(dt);
+  addModelErrorNoise<kDim>(params_.environment_force, params_.damping_error, params_.gps_offset,
+                           offset_decay, dt, {kEnvForce, kDampingError, kGpsOffset, kMapOffset},
+                           &covariance_);
   covariance_ = 0.5 * (covariance_ + covariance_.transpose());
   time_ += dt;
 }
@@ -190,38 +171,20 @@ void MbcfFilter::applyMapOffsetPrior() {
 
 bool MbcfFilter::anchorMapToCurrentEstimate(const Vector3d& map_minus_own_estimate_ned) {
   if (!initialized_) return false;
-  cloneMapOffsetFromPosition<kDim>(kPos, kMapOffset, &y_, &covariance_);
-  y_.segment<3>(kMapOffset) += map_minus_own_estimate_ned;
-  MapOffsetPrior prior;  // the prior of a restart (which loses the correlations)
-  prior.known = true;
-  prior.mean_ned = y_.segment<3>(kMapOffset);
-  prior.covariance_ned = covariance_.block<3, 3>(kMapOffset, kMapOffset);
-  rememberMapOffsetPrior(prior);
+  anchorMapOffsetToPosition<kDim>(kPos, kMapOffset, map_minus_own_estimate_ned, &y_, &covariance_);
   return true;
-}
-
-void MbcfFilter::setMapOffsetPriorFromGpsStatistics() {
-  const GpsOffsetParams& g = params_.gps_offset;
-  setMapOffsetPrior(Vector3d::Zero(), Vector3d(g.horizontal_std_m * g.horizontal_std_m,
-                                               g.horizontal_std_m * g.horizontal_std_m,
-                                               g.vertical_std_m * g.vertical_std_m)
-                                          .asDiagonal());
 }
 
 void MbcfFilter::processMapFix(const MapFixSample& fix, const Vector3d& motion_since_fix_ned,
                                double delay_s) {
-  if (!initialized_ || !mapOffsetPrior().known) {
-    ++mutableCounters(Sensor::kMapFix).rejected_invalid;
-    return;
-  }
+  if (!mapFixUsable(initialized_)) return;
   if (fix.stamp > time_) predictTo(fix.stamp);
   Vector3d innovation;
   Eigen::Matrix<double, 3, kDim> h;
   Matrix3d r;
-  if (!mapFixUpdate<kDim>(fix, motion_since_fix_ned, delay_s, y_, covariance_, kPos, kMapOffset,
-                          &innovation, &h, &r))
-    return;
-  applyUpdate<3>(innovation, h, r);
+  if (mapFixUpdate<kDim>(fix, motion_since_fix_ned, delay_s, y_, covariance_, kPos, kMapOffset,
+                         &innovation, &h, &r))
+    applyUpdate<3>(innovation, h, r);
 }
 
 template <int N>

@@ -93,4 +93,4 @@ ros:                            # the node / nodelet only
   load_map_on_start: false      # load map_file at start-up (an invalid file stops start-up); default false
   initial_mode: mapping         # mapping | localization; default mapping
   publish_map_every_n_sweeps: 1 # [-] point_map / static_map / dynamic_points every n sweeps (when subscribed); default 1
-  no_return_wait_s: 0.2         # [s] a sweep waits this long for its laser/sweep_no_return cloud (dynamic.use_no_return_rays); default 0.2
+  no_return_wait_s: 0.2         # [s] a sweep waits this long for its laser/sweep_no_return cloud (dynamic.use_no_return_rays; no wait while nothing publishes it); default 0.2

@@ -63,7 +63,7 @@ class Estimator {
   void setMapOffsetPrior(const Eigen::Vector3d& offset_ned, const Eigen::Matrix3d& covariance_ned);
   /// A map of earlier sessions without an anchor: it was built from GPS-based poses, so its
   /// offset is as uncertain as the GPS offset (gps_offset's stationary standard deviations).
-  virtual void setMapOffsetPriorFromGpsStatistics() {}
+  void setMapOffsetPriorFromGpsStatistics();
   /// Releases every buffered measurement (end of a recording).
   void flush();
 
@@ -103,8 +103,9 @@ class Estimator {
 
  protected:
   /// Derived filters with map-offset states call this with their parameters.
-  void enableMapFixes(const MapFixParams& params) {
+  void enableMapFixes(const MapFixParams& params, const GpsOffsetParams& gps_offset) {
     map_fix_ = params;
+    gps_offset_ = gps_offset;
     has_map_offset_state_ = true;
   }
   /// Predicted (model/IMU) motion of a step, accumulated to bridge late map fixes.
@@ -115,7 +116,6 @@ class Estimator {
     Eigen::Matrix3d covariance_ned = Eigen::Matrix3d::Identity();  // [m^2]
   };
   const MapOffsetPrior& mapOffsetPrior() const { return map_offset_prior_; }
-  void rememberMapOffsetPrior(const MapOffsetPrior& prior) { map_offset_prior_ = prior; }
   /// Derived filters apply a newly set prior to their state (when initialized).
   virtual void applyMapOffsetPrior() {}
 
@@ -131,14 +131,26 @@ class Estimator {
     p->template block<3, 3>(off, off) = prior.covariance_ned;
   }
   /// The map started now from the estimate: offset = estimate - truth = -(position error), so
-  /// its mean is 0, its covariance the position's and its correlations the position's negated.
-  /// (Rows first, then columns: the (off, off) block becomes (-1)(-1) P_pos,pos.)
+  /// its mean is `shift_ned` (see anchorMapToCurrentEstimate), its covariance the position's and
+  /// its correlations the position's negated. (Rows first, then columns: the (off, off) block
+  /// becomes (-1)(-1) P_pos,pos.) Remembered as the prior of a restart, which loses the
+  /// correlations.
   template <int Dim>
-  static void cloneMapOffsetFromPosition(int pos, int off, Eigen::Matrix<double, Dim, 1>* x,
-                                         Eigen::Matrix<double, Dim, Dim>* p) {
-    x->template segment<3>(off).setZero();
+  void anchorMapOffsetToPosition(int pos, int off, const Eigen::Vector3d& shift_ned,
+                                 Eigen::Matrix<double, Dim, 1>* x,
+                                 Eigen::Matrix<double, Dim, Dim>* p) {
+    x->template segment<3>(off) = shift_ned;
     p->template middleRows<3>(off) = -p->template middleRows<3>(pos);
     p->template middleCols<3>(off) = -p->template middleCols<3>(pos);
+    map_offset_prior_.known = true;
+    map_offset_prior_.mean_ned = shift_ned;
+    map_offset_prior_.covariance_ned = p->template block<3, 3>(off, off);
+  }
+  /// False (and counted) for a fix the filter cannot use yet: not initialized or not anchored.
+  bool mapFixUsable(bool initialized) {
+    if (initialized && map_offset_prior_.known) return true;
+    ++mutableCounters(Sensor::kMapFix).rejected_invalid;
+    return false;
   }
   /// Map-fix update skeleton: z = fix + motion since its stamp, predicted position + offset,
   /// covariance floored and widened by the delay, chi-squared gate. True when it may be fused
@@ -160,6 +172,46 @@ class Estimator {
     r->diagonal().array() += motion_std * motion_std;
     const Eigen::Matrix3d s = *h * p * h->transpose() + *r;
     return gateAndRecord<3>(Sensor::kMapFix, *innovation, s, map_fix_.gate_chi2);
+  }
+  /// Offsets of the model-error states that MB3D and MBCF share (3 for each offset, 2 else).
+  struct ModelErrorStates {
+    int environment_force, damping_error, gps_offset, map_offset;
+  };
+  /// Exact discretization of the GPS offset's b_dot = -b / tau over dt, in the state and in F;
+  /// returns the decay factor (1 when the state is disabled).
+  template <int Dim>
+  static double decayGpsOffset(const GpsOffsetParams& offset, double dt, int at,
+                               Eigen::Matrix<double, Dim, 1>* x,
+                               Eigen::Matrix<double, Dim, Dim>* f) {
+    if (!offset.enabled) return 1.0;
+    const double decay = std::exp(-dt / offset.time_constant_s);
+    x->template segment<3>(at) *= decay;
+    f->template block<3, 3>(at, at) = decay * Eigen::Matrix3d::Identity();
+    return decay;
+  }
+  /// Process noise of those states over dt, added after F P F^T: random walks of the force and
+  /// the damping error, the Gauss-Markov driving noise of the GPS offset (`decay` from
+  /// decayGpsOffset) and the map offset's walk once a map is anchored.
+  template <int Dim>
+  void addModelErrorNoise(const EnvironmentForceParams& env, const DampingErrorParams& damping,
+                          const GpsOffsetParams& offset, double decay, double dt,
+                          const ModelErrorStates& at, Eigen::Matrix<double, Dim, Dim>* p) const {
+    if (env.enabled)
+      p->diagonal().template segment<2>(at.environment_force).array() +=
+          env.random_walk_n_per_sqrt_s * env.random_walk_n_per_sqrt_s * dt;
+    if (damping.enabled)
+      p->diagonal().template segment<2>(at.damping_error) +=
+          damping.random_walk_kgps_per_sqrt_s.cwiseProduct(damping.random_walk_kgps_per_sqrt_s) *
+          dt;
+    if (offset.enabled) {
+      const double keep = 1.0 - decay * decay;
+      p->diagonal().template segment<2>(at.gps_offset).array() +=
+          offset.horizontal_std_m * offset.horizontal_std_m * keep;
+      (*p)(at.gps_offset + 2, at.gps_offset + 2) +=
+          offset.vertical_std_m * offset.vertical_std_m * keep;
+    }
+    if (map_offset_prior_.known)
+      p->diagonal().template segment<3>(at.map_offset).array() += mapOffsetProcessVariance(dt);
   }
   /// Standard deviation [m] of the map-offset states before a map is anchored. Unobserved and
   /// uncorrelated, they change no other state; a covariance without zero blocks stays
@@ -276,6 +328,7 @@ class Estimator {
   std::array<SensorCounters, kSensorCount> counters_;
   bool has_map_offset_state_ = false;  // false: this filter does not fuse map fixes (IC)
   MapFixParams map_fix_;
+  GpsOffsetParams gps_offset_;  // its statistics are the prior of a map without an anchor
   MapOffsetPrior map_offset_prior_;
   Eigen::Vector3d motion_ned_ = Eigen::Vector3d::Zero();  // [m] sum of recordMotion()
   std::deque<MotionSample> motion_history_;               // covers the last max_delay_s

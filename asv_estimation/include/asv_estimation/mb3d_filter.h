@@ -53,7 +53,6 @@ class Mb3dFilter : public Estimator {
                      double delay_s) override;
   bool anchorMapToCurrentEstimate(
       const Eigen::Vector3d& map_minus_own_estimate_ned = Eigen::Vector3d::Zero()) override;
-  void setMapOffsetPriorFromGpsStatistics() override;
 
   void initialize(double stamp, const StateVector& x, const Covariance& p);
   const StateVector& x() const { return x_; }

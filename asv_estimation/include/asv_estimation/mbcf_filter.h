@@ -62,7 +62,6 @@ class MbcfFilter : public Estimator {
                      double delay_s) override;
   bool anchorMapToCurrentEstimate(
       const Eigen::Vector3d& map_minus_own_estimate_ned = Eigen::Vector3d::Zero()) override;
-  void setMapOffsetPriorFromGpsStatistics() override;
 
   void initialize(double stamp, const Eigen::Quaterniond& attitude,
                   const Eigen::Vector3d& gyro_bias, const StateVector& y, const Covariance& p);

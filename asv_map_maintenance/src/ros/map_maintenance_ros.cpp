@@ -126,8 +126,9 @@ sensor_msgs::PointCloud2ConstPtr MapMaintenanceRos::takeNoReturn(const ros::Time
     return false;
   };
   // Wall time: the wait covers the transport of the other topic, not the recording's clock.
-  no_return_arrived_.wait_for(lock, std::chrono::duration<double>(ros_params_.no_return_wait_s),
-                              paired);
+  // Without a publisher of the rays nothing can arrive: no wait (it would delay every sweep).
+  const double wait_s = no_return_sub_.getNumPublishers() > 0 ? ros_params_.no_return_wait_s : 0.0;
+  no_return_arrived_.wait_for(lock, std::chrono::duration<double>(wait_s), paired);
   return found;
 }
 
