@@ -66,7 +66,7 @@ map_fix:                            # registrations to the shore map as position
   enabled: true                     # false = fixes refused, the filter without the map exactly (default true)
   max_delay_s: 5.0                  # [s] older fixes (a sweep is registered after it ends) are refused (default 5.0)
   gate_chi2: 16.27                  # [-] chi^2(3) gate at 99.9 % (default 16.27)
-  min_variance_m2: 0.0025           # [m^2] floor on the registration's reported variance (default 0.0025)
+  min_variance_m2: 0.25             # [m^2] floor on the registration's variance: its ICP covariance says mm, its error against the truth is ~0.4 m (default 0.25)
   delay_motion_std_mps: 0.05        # [m/s] error of the predicted motion bridging a late fix, per s of delay (default 0.05)
   map_offset_random_walk_m_per_sqrt_s: 0.05  # [m/sqrt(s)] how fast the map's offset may vary along the track: its regions were built at different GPS offsets (default 0.05)
 # World frame of the GPS conversion and ROS outputs (read by the ROS wrapper)

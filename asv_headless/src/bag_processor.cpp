@@ -328,14 +328,16 @@ ProcessSummary BagProcessor::run() {
         ++sweeps_refused;
         continue;
       }
-      Eigen::Isometry3d prior_pose = isometryOf(prior);
+      const Eigen::Isometry3d prior_pose = isometryOf(prior);  // the sweep was assembled with it
       if (pose_source->fed_by_map) {
-        // The estimator carries the map's offset and fuses the registrations: its map-frame pose
-        // is the prior, and the maintainer's own correction must not be added on top of it.
+        // The estimator carries the map's offset and fuses the registrations: the correction from
+        // its world frame to the map's is its offset estimate, not the maintainer's last
+        // registration, which the estimator has already absorbed.
         const asv_estimation::NavState st = pose_source->adapter->filter().state();
+        Eigen::Isometry3d in_map = prior_pose;
         if (st.map_offset_known)
-          prior_pose.translation() += asv_estimation::frames::enuFromNed(st.map_offset_ned);
-        maintainer->correctPose(Eigen::Isometry3d::Identity(), Eigen::Isometry3d::Identity());
+          in_map.translation() += asv_estimation::frames::enuFromNed(st.map_offset_ned);
+        maintainer->correctPose(in_map, prior_pose);
       }
       const mm::SweepOutcome out = maintainer->processSweep(std::move(map_sweep), prior_pose);
       if (!out.processed) {

@@ -119,10 +119,12 @@ struct GpsOffsetParams {
 /// constant state of MB3D and MBCF; with GPS (world + GPS offset) beside it, the filter tells
 /// the two offsets apart as far as the map's anchor allows (see Estimator::addMapFix).
 struct MapFixParams {
-  bool enabled = true;                 // false = fixes are refused: the filter without the map
-  double max_delay_s = 5.0;            // [s] fixes older than this (behind the filter) are refused
-  double gate_chi2 = 16.27;            // [-] chi^2(3) at 99.9 %
-  double min_variance_m2 = 0.0025;     // [m^2] floor on the registration's variance (5 cm)
+  bool enabled = true;       // false = fixes are refused: the filter without the map
+  double max_delay_s = 5.0;  // [s] fixes older than this (behind the filter) are refused
+  double gate_chi2 = 16.27;  // [-] chi^2(3) at 99.9 %
+  // [m^2] floor on the registration's variance: ICP reports millimetres where, against the
+  // simulated truth, a sweep's registration is off by ~0.4 m (a map built at several offsets).
+  double min_variance_m2 = 0.25;
   double delay_motion_std_mps = 0.05;  // [m/s] error of the predicted motion that bridges a delay
   // [m/sqrt(s)] how fast the map's offset may differ along the track: the map was built from
   // poses whose GPS offset drifted, so its regions disagree by decimetres to a metre.
