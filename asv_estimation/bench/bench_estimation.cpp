@@ -119,6 +119,18 @@ void BM_Mb3dCompassUpdate(benchmark::State& state) {
 }
 BENCHMARK(BM_Mb3dCompassUpdate);
 
+void BM_Mb3dMapFixUpdate(benchmark::State& state) {
+  // A map fix at the filter's own time against an anchored map: the update alone.
+  auto f = initialized<Mb3dFilter>(Mb3dParams());
+  f->setMapOffsetPrior(Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity() * 0.09);
+  MapFixSample fix;
+  fix.position_ned = f->state().position_ned;
+  fix.covariance_ned = Eigen::Matrix3d::Identity() * 0.01;
+  for (auto _ : state) f->processMapFix(fix, Eigen::Vector3d::Zero(), 0.0);
+  benchmark::DoNotOptimize(f->x());
+}
+BENCHMARK(BM_Mb3dMapFixUpdate);
+
 void BM_MbcfImuStep(benchmark::State& state) {
   // One 10 ms EKF prediction step plus the complementary-filter integration and correction.
   auto f = initialized<MbcfFilter>(MbcfParams());
