@@ -53,6 +53,7 @@ struct Listener {
   std::map<std::string, nav_msgs::Odometry> last;
   std::map<std::string, int> count;
   std::map<std::string, bool> initialized;
+  std::map<std::string, asv_msgs::EstimatorStatus> status;
 };
 
 TEST(Estimators, AllThreePublishOdometryInRep103Frames) {
@@ -70,12 +71,19 @@ TEST(Estimators, AllThreePublishOdometryInRep103Frames) {
         "/" + name + "/status", 10, [&listener, name](const asv_msgs::EstimatorStatusConstPtr& m) {
           std::lock_guard<std::mutex> lock(listener.mutex);
           listener.initialized[name] = m->initialized;
+          listener.status[name] = *m;
         }));
   }
   ros::Publisher imu_pub = nh.advertise<sensor_msgs::Imu>("/imu/data", 100);
   ros::Publisher gps_pub = nh.advertise<sensor_msgs::NavSatFix>("/gps/fix", 10);
   ros::Publisher compass_pub = nh.advertise<asv_msgs::CompassHeading>("/compass/heading", 10);
   ros::Publisher thrust_pub = nh.advertise<asv_msgs::ThrusterCommand>("/thrusters/command", 10);
+  ros::Publisher map_fix_pub = nh.advertise<nav_msgs::Odometry>("/map_fix", 10);
+  asv_estimation::GeodeticConverter local(asv_estimation::GeodeticConverter::Frame::kLocalEnu,
+                                          asv_estimation::GeodeticDatum());
+  Eigen::Vector3d antenna_enu;
+  ASSERT_TRUE(local.toWorld(kLat, kLon, kAntennaHeight, &antenna_enu));
+  const Eigen::Vector3d cog_enu = antenna_enu - Eigen::Vector3d(0.0, 0.0, 0.5);
   tf2_ros::Buffer tf_buffer;
   tf2_ros::TransformListener tf_listener(tf_buffer);
   tf2_ros::StaticTransformBroadcaster static_tf;
@@ -122,15 +130,23 @@ TEST(Estimators, AllThreePublishOdometryInRep103Frames) {
       fix->position_covariance_type = sensor_msgs::NavSatFix::COVARIANCE_TYPE_DIAGONAL_KNOWN;
       gps_pub.publish(fix);
     }
+    if (k >= 200 && k % 50 == 0) {
+      // A registration of the sweep that ended 0.5 s ago, at the true position in the map frame
+      // (estimators.test anchors MB3D's map 0.1 m east, MBCF's to its own estimate).
+      nav_msgs::OdometryPtr m(new nav_msgs::Odometry);
+      m->header.stamp = now - ros::Duration(0.5);
+      m->header.frame_id = "map";
+      m->child_frame_id = "base_link";
+      m->pose.pose.position.x = cog_enu.x();
+      m->pose.pose.position.y = cog_enu.y();
+      m->pose.pose.position.z = cog_enu.z();
+      m->pose.pose.orientation.w = 1.0;
+      for (int i = 0; i < 6; ++i) m->pose.covariance[7 * i] = 0.01;
+      map_fix_pub.publish(m);
+    }
     rate.sleep();
   }
   ros::Duration(1.5).sleep();  // one more status period
-
-  asv_estimation::GeodeticConverter local(asv_estimation::GeodeticConverter::Frame::kLocalEnu,
-                                          asv_estimation::GeodeticDatum());
-  Eigen::Vector3d antenna_enu;
-  ASSERT_TRUE(local.toWorld(kLat, kLon, kAntennaHeight, &antenna_enu));
-  const Eigen::Vector3d cog_enu = antenna_enu - Eigen::Vector3d(0.0, 0.0, 0.5);
 
   std::lock_guard<std::mutex> lock(listener.mutex);
   for (const std::string name : {"ic", "mb3d", "mbcf"}) {
@@ -154,6 +170,20 @@ TEST(Estimators, AllThreePublishOdometryInRep103Frames) {
     EXPECT_NEAR(yaw, M_PI / 2.0 - kHeading, 0.05);  // ENU yaw, counter-clockwise from east
     EXPECT_NEAR(o.twist.twist.linear.x, 0.0, 0.2);
     EXPECT_GT(o.pose.covariance[0], 0.0);
+  }
+  // The map fixes reach MB3D and MBCF (8 published, 0.5 s late), never IC (no map-offset state).
+  for (const std::string name : {"ic", "mb3d", "mbcf"}) {
+    SCOPED_TRACE(name);
+    const asv_msgs::SensorStatus* map_fix = nullptr;
+    for (const asv_msgs::SensorStatus& s : listener.status[name].sensors)
+      if (s.sensor == "map_fix") map_fix = &s;
+    if (name == "ic") {
+      EXPECT_EQ(map_fix, nullptr) << "IC reports map fixes it cannot fuse";
+      continue;
+    }
+    ASSERT_NE(map_fix, nullptr);
+    EXPECT_GE(map_fix->accepted, 6u);
+    EXPECT_EQ(map_fix->rejected_invalid + map_fix->rejected_out_of_order, 0u);
   }
   // Only mbcf publishes TF by default (config/mbcf.yaml): map -> base_link at its pose.
   geometry_msgs::TransformStamped t;

@@ -21,8 +21,12 @@
 #include <tf2_ros/transform_broadcaster.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <Eigen/Cholesky>
+
+#include <cmath>
 #include <mutex>
 #include <stdexcept>
+#include <vector>
 
 namespace asv_estimation {
 
@@ -73,6 +77,10 @@ struct FilterRosWrapper<FilterT>::Impl {
     compass_sub = nh.subscribe("/compass/heading", 50, &Impl::onCompass, this);
     if (std::string(FilterTraits<FilterT>::kKind) != "ic") {
       thrust_sub = nh.subscribe("/thrusters/command", 50, &Impl::onThrust, this);
+    }
+    if (adapter->usesMapFixes()) {
+      setUpMapAnchor();
+      map_fix_sub = nh.subscribe("/map_fix", 10, &Impl::onMapFix, this);
     }
 
     diagnostics.setHardwareID(std::string("asv_estimation/") + adapter->filter().name());
@@ -126,6 +134,51 @@ struct FilterRosWrapper<FilterT>::Impl {
     adapter->onThrust(*msg);
   }
 
+  /// The map's offset prior from the private parameters: map_anchor/anchor_m [3] and
+  /// map_anchor/covariance_m2 [9, row-major] (asv_map_anchoring's sidecar loaded with rosparam),
+  /// or map_anchor/new_map (the map node starts a new map from this filter's poses: anchored to
+  /// the estimate at the first fix), or else the GPS-offset statistics.
+  void setUpMapAnchor() {
+    std::vector<double> anchor, covariance;
+    const bool has_anchor = pnh.getParam("map_anchor/anchor_m", anchor);
+    const bool has_covariance = pnh.getParam("map_anchor/covariance_m2", covariance);
+    pnh.param("map_anchor/new_map", anchor_at_first_fix, false);
+    if (has_anchor || has_covariance) {
+      Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
+      bool ok = anchor.size() == 3 && covariance.size() == 9;
+      for (std::size_t i = 0; ok && i < 9; ++i) c(i / 3, i % 3) = covariance[i];
+      ok = ok && c.allFinite() && std::isfinite(anchor[0] + anchor[1] + anchor[2]) &&
+           (c - c.transpose()).cwiseAbs().maxCoeff() <= 1e-9 * (1.0 + c.norm()) &&
+           c.llt().info() == Eigen::Success && !anchor_at_first_fix;
+      if (!ok)
+        throw std::runtime_error(
+            name +
+            ": map_anchor/anchor_m needs 3 finite values and map_anchor/covariance_m2 9 "
+            "(row-major, symmetric positive definite), without map_anchor/new_map");
+      adapter->setMapOffsetPrior(Eigen::Vector3d(anchor[0], anchor[1], anchor[2]), c);
+      NODELET_INFO("%s: map anchored at (%.2f, %.2f, %.2f) m, std (%.2f, %.2f, %.2f) m",
+                   name.c_str(), anchor[0], anchor[1], anchor[2], std::sqrt(c(0, 0)),
+                   std::sqrt(c(1, 1)), std::sqrt(c(2, 2)));
+    } else if (!anchor_at_first_fix) {
+      adapter->setMapOffsetPriorFromGpsStatistics();
+    }
+  }
+
+  void onMapFix(const nav_msgs::OdometryConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (anchor_at_first_fix) {
+      if (!adapter->anchorMapToCurrentEstimate()) return;  // not initialized yet
+      anchor_at_first_fix = false;
+      NODELET_INFO("%s: new map anchored to the current estimate", name.c_str());
+    }
+    if (!adapter->onMapFix(*msg)) {
+      NODELET_WARN_THROTTLE(5.0, "%s: map fix in frames %s -> %s dropped (expected %s -> %s)",
+                            name.c_str(), msg->header.frame_id.c_str(), msg->child_frame_id.c_str(),
+                            adapter->output().world_frame_id.c_str(),
+                            adapter->output().base_frame_id.c_str());
+    }
+  }
+
   void publishIfNew() {
     const nav_msgs::OdometryPtr odom = adapter->takeOdometry();
     if (!odom) return;
@@ -165,7 +218,8 @@ struct FilterRosWrapper<FilterT>::Impl {
   std::unique_ptr<EstimatorAdapter> adapter;
   EstimatorDiagnostics diagnostic_builder;
   ros::Publisher odometry_pub, status_pub;
-  ros::Subscriber imu_sub, gps_sub, compass_sub, thrust_sub;
+  ros::Subscriber imu_sub, gps_sub, compass_sub, thrust_sub, map_fix_sub;
+  bool anchor_at_first_fix = false;  // map_anchor/new_map until the first fix
   ros::Timer status_timer;
 };
 
