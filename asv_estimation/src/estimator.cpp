@@ -179,9 +179,11 @@ bool Estimator::addMapFix(const MapFixSample& fix) {
     return false;
   }
   // A fix can neither start a timeline nor confirm a new one: it must lie on the current one.
+  // Sweeps are registered in order, so a fix not newer than the last one is a duplicate (or a
+  // replay) and would be fused twice.
   const std::size_t index = static_cast<std::size_t>(Sensor::kMapFix);
   if (!std::isfinite(newest_stamp_) || fix.stamp > newest_stamp_ + frontend_.max_time_jump_s ||
-      fix.stamp == last_stamp_[index]) {
+      fix.stamp <= last_stamp_[index]) {
     ++c.rejected_out_of_order;
     return false;
   }

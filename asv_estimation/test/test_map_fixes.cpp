@@ -261,6 +261,9 @@ TEST(MapFixes, BadFixesAreRefusedAndCounted) {
   EXPECT_EQ(f.counters(Sensor::kMapFix).accepted, 1u);
   MapFixSample duplicate = fix;
   EXPECT_FALSE(f.addMapFix(duplicate));
+  MapFixSample older = fix;  // older than the last fused one: it would be fused out of order
+  older.stamp = now - 0.95;
+  EXPECT_FALSE(f.addMapFix(older));
   MapFixSample nan = fix;
   nan.stamp = now - 0.5;
   nan.position_ned.x() = std::numeric_limits<double>::quiet_NaN();
@@ -278,7 +281,7 @@ TEST(MapFixes, BadFixesAreRefusedAndCounted) {
   const SensorCounters& c = f.counters(Sensor::kMapFix);
   EXPECT_EQ(c.accepted, 1u);
   EXPECT_EQ(c.rejected_invalid, 3u);       // unanchored, NaN, not positive definite
-  EXPECT_EQ(c.rejected_out_of_order, 4u);  // before the timeline, duplicate, stale, future
+  EXPECT_EQ(c.rejected_out_of_order, 5u);  // before the timeline, duplicate, older, stale, future
   EXPECT_TRUE(f.state().position_ned.allFinite());
 
   IcFilter ic{IcParams()};

@@ -42,9 +42,10 @@ class Estimator {
   /// map_fix.max_delay_s is fused at once, its innovation taken at its own stamp with the
   /// filter's predicted motion since then (model/IMU motion, not the updates) and that motion's
   /// error (map_fix.delay_motion_std_mps per second) added to its covariance. Refused (and
-  /// counted) when invalid, older than that, ahead of the timeline, before the filter is
-  /// initialized, without a map anchor (anchorMapToCurrentEstimate / setMapOffsetPrior), or
-  /// by a filter that does not fuse map fixes (IC: it has no GPS-offset state).
+  /// counted) when invalid, older than that or than the last fix, ahead of the timeline, before
+  /// the filter is initialized, without a map anchor (anchorMapToCurrentEstimate /
+  /// setMapOffsetPrior), or by a filter that does not fuse map fixes (IC: it has no GPS-offset
+  /// state).
   bool addMapFix(const MapFixSample& fix);
   /// True when addMapFix can fuse (the filter has the states and map_fix.enabled).
   bool fusesMapFixes() const { return has_map_offset_state_ && map_fix_.enabled; }
