@@ -665,18 +665,19 @@ ProcessSummary BagProcessor::run() {
       md << "; median correction " << ae::quantile(icp_correction_m, 0.5) << " m";
     md << ".\n";
     for (const auto& r : rejection_reasons) md << "- " << r.second << " x " << r.first << "\n";
-    md << "\nMap fixes (accepted registrations fused online; " << anchor_note << "):";
-    bool any_fed = false;
+    std::ostringstream fed;
     for (const Filter& f : filters) {
       if (!f.fed_by_map) continue;
       const auto& c = f.adapter->filter().counters(asv_estimation::Sensor::kMapFix);
-      md << (any_fed ? "," : "") << " " << f.name << " " << c.accepted << " fused, "
-         << c.rejected_gate << " gated, " << (c.rejected_invalid + c.rejected_out_of_order)
-         << " refused";
-      any_fed = true;
+      fed << (fed.tellp() > 0 ? ", " : " ") << f.name << " " << c.accepted << " fused, "
+          << c.rejected_gate << " gated, " << (c.rejected_invalid + c.rejected_out_of_order)
+          << " refused";
     }
-    md << (any_fed ? "" : " none (map.feedback false, or no filter with a map-offset state)")
-       << ".\n";
+    if (fed.tellp() > 0)
+      md << "\nMap fixes (accepted registrations fused online; " << anchor_note << "):" << fed.str()
+         << ".\n";
+    else
+      md << "\nMap fixes: none (map.feedback false, or no filter with a map-offset state).\n";
   }
   if (o.write_bag) {
     output.close();

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "asv_evaluation/statistics.h"
+#include "asv_map_anchoring/anchor_file.h"
 
 namespace {
 
@@ -202,6 +203,37 @@ TEST_F(ProcessBag, MapFeedbackFusesRegistrationsAndKeepsTheFiltersOwnRun) {
   }
   EXPECT_GE(rows, 100) << "1 Hz over a 150 s mission";
   EXPECT_GE(anchored_rows, 50) << "the map is anchored once it starts";
+}
+
+// A continued map's anchor sidecar reaches the fed filters; one of another frame is refused,
+// naming the file, before anything is processed (it would shift the boat silently).
+TEST_F(ProcessBag, MapFeedbackTakesTheAnchorSidecarAndRefusesOneOfAnotherFrame) {
+  const std::string dir = kWork + "/continued";
+  ASSERT_EQ(run("mkdir -p " + dir + " && cp " + kWork + "/a/map.pcd " + dir + "/map.pcd"), 0);
+  asv_map_anchoring::AnchorRecord anchor;
+  anchor.map_file = "map.pcd";
+  anchor.frame_id = "odom";
+  anchor.datum = "ENU 47.32023 8.553017 406.0";
+  anchor.anchor_m = Eigen::Vector3d(0.2, -0.1, 0.0);
+  anchor.covariance_m2 = Eigen::Matrix3d::Identity() * 0.25;
+  anchor.sessions = {"a"};
+  const std::string sidecar = asv_map_anchoring::anchorSidecarPath(dir + "/map.pcd");
+  asv_map_anchoring::writeAnchorFile(sidecar, anchor);
+  const std::string command = std::string(PROCESS_BAG_EXECUTABLE) + " --quiet --config " + kWork +
+                              "/fed.yaml --input " + kWork + "/mission.bag --previous-map " + dir +
+                              "/map.pcd --output " + dir;
+  EXPECT_NE(run(command + "/out_odom > " + dir + "/odom.txt 2>&1"), 0);
+  const std::string refused = readFile(dir + "/odom.txt");
+  EXPECT_NE(refused.find(sidecar), std::string::npos) << refused;
+  EXPECT_NE(refused.find("anchor of frame 'odom'"), std::string::npos) << refused;
+
+  anchor.frame_id = "map";
+  asv_map_anchoring::writeAnchorFile(sidecar, anchor);
+  ASSERT_EQ(run(command + "/out > " + dir + "/out.txt 2>&1"), 0) << readFile(dir + "/out.txt");
+  const std::string summary = readFile(dir + "/out/summary.md");
+  EXPECT_NE(summary.find("anchor from `" + sidecar + "`: (0.2, -0.1, 0) m, std (0.5, 0.5, 0.5) m"),
+            std::string::npos)
+      << summary;
 }
 
 TEST(ProcessBagInput, RefusesABagWithoutGpsNamingTheTopic) {
