@@ -30,7 +30,16 @@ bool isFinite(const Eigen::MatrixXd& m) {
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// A measurement covariance the filters can fuse: finite, symmetric (to rounding), positive
+/// variances, positive definite.
+bool usableCovariance(const Eigen::Matrix3d& covariance) {
+  if (!covariance.allFinite()) return false;
+  const Eigen::Matrix3d sym = 0.5 * (covariance + covariance.transpose());
+  return (sym - covariance).cwiseAbs().maxCoeff() <= 1e-9 * (1.0 + sym.norm()) &&
+         sym.diagonal().minCoeff() > 0.0 && sym.llt().info() == Eigen::Success;
 }
+}  // namespace
 
 Estimator::Estimator(const FrontendParams& frontend)
     : frontend_(frontend), newest_stamp_(kNaN), released_until_(kNaN) {
@@ -167,13 +176,8 @@ void Estimator::setMapOffsetPriorFromGpsStatistics() {
 
 bool Estimator::addMapFix(const MapFixSample& fix) {
   SensorCounters& c = mutableCounters(Sensor::kMapFix);
-  bool valid = fusesMapFixes() && std::isfinite(fix.stamp) && fix.position_ned.allFinite() &&
-               fix.covariance_ned.allFinite();
-  if (valid) {
-    const Eigen::Matrix3d sym = 0.5 * (fix.covariance_ned + fix.covariance_ned.transpose());
-    valid = (sym - fix.covariance_ned).cwiseAbs().maxCoeff() <= 1e-9 * (1.0 + sym.norm()) &&
-            sym.diagonal().minCoeff() > 0.0 && sym.llt().info() == Eigen::Success;
-  }
+  const bool valid = fusesMapFixes() && std::isfinite(fix.stamp) && fix.position_ned.allFinite() &&
+                     usableCovariance(fix.covariance_ned);
   if (!valid) {
     ++c.rejected_invalid;
     return false;
@@ -229,13 +233,8 @@ bool Estimator::addImu(const ImuSample& imu) {
 }
 
 bool Estimator::addGps(const GpsSample& gps) {
-  bool valid =
-      gps.has_fix && gps.antenna_position_ned.allFinite() && gps.covariance_ned.allFinite();
-  if (valid) {
-    const Eigen::Matrix3d sym = 0.5 * (gps.covariance_ned + gps.covariance_ned.transpose());
-    valid = (sym - gps.covariance_ned).cwiseAbs().maxCoeff() <= 1e-9 * (1.0 + sym.norm()) &&
-            sym.diagonal().minCoeff() > 0.0 && sym.llt().info() == Eigen::Success;
-  }
+  const bool valid =
+      gps.has_fix && gps.antenna_position_ned.allFinite() && usableCovariance(gps.covariance_ned);
   if (!admit(Sensor::kGps, gps.stamp, valid)) return false;
   Pending p;
   p.sensor = Sensor::kGps;
