@@ -3,8 +3,9 @@
 #   make check  the whole suite as CI runs it: make test, then the unit tests under ASan + UBSan
 #   make test   install what is missing, build, lint, run every test (non-zero exit on any failure)
 #   make bench  build and print the benchmark figures
-#   make sanitize / make fuzz  unit tests under ASan+UBSan / libFuzzer targets (fuzz/)
+#   make sanitize / make fuzz  core unit tests under ASan+UBSan / libFuzzer targets (fuzz/)
 #   make soak   SOAK_HOURS (default 2) simulated hours through the headless pipeline, memory sampled
+#   make seeds  the shore map on many seeds and chains, scored against the scene truth -> results/seeds
 # The repository root is the catkin source space; build/ and devel/ are outputs (git-ignored).
 SHELL := /bin/bash
 .SHELLFLAGS := -eu -o pipefail -c
@@ -22,7 +23,7 @@ CATKIN_ARGS := --source $(ROOT) --build $(BUILD) -DCATKIN_DEVEL_PREFIX=$(DEVEL) 
 # setup.bash reads unset variables, so -u is off while it runs.
 WITH_ENV := set +u && source $(DEVEL)/setup.bash &&
 
-.PHONY: all deps build lint test check demo bench soak sanitize fuzz format clean
+.PHONY: all deps build lint test check demo bench soak seeds sanitize fuzz format clean
 
 all: build
 
@@ -50,11 +51,17 @@ demo: build
 bench: build
 	$(WITH_ENV) $(ROOT)/tools/run_benchmarks.sh
 
+# SEEDS_ARGS=--quick: two seeds and one chain only.
+SEEDS_ARGS ?=
+seeds: build
+	$(WITH_ENV) /usr/bin/python3 $(ROOT)/tools/run_seeds.py $(RESULTS)/seeds $(SEEDS_ARGS)
+
 SOAK_HOURS ?= 2
 soak: build
 	$(WITH_ENV) $(ROOT)/tools/run_soak.sh $(RESULTS)/soak $(SOAK_HOURS)
 
-# Unit tests (gtests) under AddressSanitizer + UndefinedBehaviorSanitizer, in their own build space.
+# The ROS-free cores' unit tests (CMake: asv_sanitized_gtest) under AddressSanitizer +
+# UndefinedBehaviorSanitizer, in their own build space; only what those tests link is built.
 SAN_BUILD := $(ROOT)/build_sanitize
 SAN_DEVEL := $(ROOT)/devel_sanitize
 sanitize: deps
@@ -62,10 +69,10 @@ sanitize: deps
 	touch $(SAN_BUILD)/CATKIN_IGNORE $(SAN_DEVEL)/CATKIN_IGNORE
 	catkin_make --source $(ROOT) --build $(SAN_BUILD) -DCATKIN_DEVEL_PREFIX=$(SAN_DEVEL) \
 	  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPYTHON_EXECUTABLE=/usr/bin/python3 \
-	  -DPython3_EXECUTABLE=/usr/bin/python3 -DASV_SANITIZE=address,undefined -j$(JOBS) tests
+	  -DPython3_EXECUTABLE=/usr/bin/python3 -DASV_SANITIZE=address,undefined -j$(JOBS) asv_sanitized_tests
 	cd $(SAN_BUILD) && set +u && source $(SAN_DEVEL)/setup.bash && \
 	  ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-	  ctest --output-on-failure -R _gtest_
+	  ctest --output-on-failure -L sanitize
 
 # libFuzzer targets (fuzz/): the map loader, the strict config loaders, the scan + encoder path.
 FUZZ_SECONDS ?= 180

@@ -28,4 +28,5 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_strict_config test/test_strict_config.cpp
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/test)
   target_link_libraries(test_strict_config asv_config ${GTEST_MAIN_LIBRARIES})
+  asv_sanitized_gtest(test_strict_config)
 endif()

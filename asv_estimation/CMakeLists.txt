@@ -93,6 +93,7 @@ if(CATKIN_ENABLE_TESTING)
   foreach(_test test_jacobians test_filters test_frontend test_frames_geodesy test_map_fixes)
     catkin_add_gtest(${_test} test/${_test}.cpp)
     target_link_libraries(${_test} ${PROJECT_NAME}_core ${GTEST_MAIN_LIBRARIES})
+    asv_sanitized_gtest(${_test})
     target_compile_definitions(${_test} PRIVATE
       ASV_ESTIMATION_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
   endforeach()

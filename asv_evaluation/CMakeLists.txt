@@ -41,8 +41,10 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_statistics test/test_statistics.cpp)
   target_link_libraries(test_statistics ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
+  asv_sanitized_gtest(test_statistics)
   catkin_add_gtest(test_metrics test/test_metrics.cpp)
   target_link_libraries(test_metrics ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
+  asv_sanitized_gtest(test_metrics)
   catkin_add_gtest(test_evaluate_bag test/test_evaluate_bag.cpp)
   target_include_directories(test_evaluate_bag SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
   target_link_libraries(test_evaluate_bag ${PROJECT_NAME} ${catkin_LIBRARIES}

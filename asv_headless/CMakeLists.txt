@@ -2,8 +2,8 @@ cmake_minimum_required(VERSION 3.10)
 project(asv_headless)
 
 set(ASV_HEADLESS_DEPS asv_common asv_estimation asv_evaluation asv_laser_assembler
-  asv_map_anchoring asv_map_maintenance asv_msgs geometry_msgs nav_msgs rosbag roslib sensor_msgs tf2
-  tf2_msgs)
+  asv_map_anchoring asv_map_maintenance asv_msgs asv_simulation geometry_msgs nav_msgs rosbag roslib
+  sensor_msgs tf2 tf2_msgs)
 find_package(catkin REQUIRED COMPONENTS ${ASV_HEADLESS_DEPS})
 
 catkin_package(CATKIN_DEPENDS ${ASV_HEADLESS_DEPS})
@@ -14,7 +14,16 @@ add_executable(process_bag src/bag_processor.cpp src/process_bag.cpp)
 target_link_libraries(process_bag ${catkin_LIBRARIES})
 add_dependencies(process_bag ${catkin_EXPORTED_TARGETS})
 
-install(TARGETS process_bag RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# A simulated session's map scored against the scene truth (SA, DA, unknown, no-surface share).
+add_library(${PROJECT_NAME}_truth_score src/map_truth_score.cpp)
+target_link_libraries(${PROJECT_NAME}_truth_score ${catkin_LIBRARIES})
+add_executable(score_map src/score_map.cpp)
+target_link_libraries(score_map ${PROJECT_NAME}_truth_score ${catkin_LIBRARIES})
+add_dependencies(score_map ${catkin_EXPORTED_TARGETS})
+
+install(TARGETS process_bag score_map RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS ${PROJECT_NAME}_truth_score ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 catkin_install_python(PROGRAMS scripts/plot_map.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
@@ -33,15 +42,12 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_pole_experiment process_bag)
 
   # Issue 6: the map built with registration against the one from the estimator's poses alone, on
-  # a short simulated windy pass along the boathouse (truth: asv_simulation's ShoreScene, linked in
-  # this test only).
-  find_package(asv_simulation REQUIRED)
+  # a short simulated windy pass along the boathouse (truth: asv_simulation's ShoreScene).
   find_package(yaml-cpp REQUIRED)
   catkin_add_gtest(test_registration_consistency test/test_registration_consistency.cpp)
-  target_include_directories(test_registration_consistency SYSTEM PRIVATE
-    ${asv_simulation_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR})
-  target_link_libraries(test_registration_consistency ${catkin_LIBRARIES}
-    ${asv_simulation_LIBRARIES} ${YAML_CPP_LIBRARIES} ${GTEST_MAIN_LIBRARIES})
+  target_include_directories(test_registration_consistency SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIR})
+  target_link_libraries(test_registration_consistency ${catkin_LIBRARIES} ${YAML_CPP_LIBRARIES}
+    ${GTEST_MAIN_LIBRARIES})
   target_compile_definitions(test_registration_consistency PRIVATE
     PROCESS_BAG_EXECUTABLE="$<TARGET_FILE:process_bag>")
   add_dependencies(test_registration_consistency process_bag)

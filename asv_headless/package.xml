@@ -20,6 +20,7 @@
   <depend>asv_map_anchoring</depend>
   <depend>asv_map_maintenance</depend>
   <depend>asv_msgs</depend>
+  <depend>asv_simulation</depend>
   <depend>geometry_msgs</depend>
   <depend>nav_msgs</depend>
   <depend>rosbag</depend>
@@ -28,7 +29,6 @@
   <depend>tf2</depend>
   <depend>tf2_msgs</depend>
   <exec_depend>launch_files</exec_depend>
-  <test_depend>asv_simulation</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>yaml-cpp</test_depend>
 </package>

@@ -96,6 +96,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_config_and_files.cpp
     test/test_pole_analysis.cpp)
   target_link_libraries(test_${PROJECT_NAME}_core ${PROJECT_NAME}_core ${GTEST_MAIN_LIBRARIES})
+  asv_sanitized_gtest(test_${PROJECT_NAME}_core)
   target_compile_definitions(test_${PROJECT_NAME}_core PRIVATE ${ASV_LASER_TEST_DEFS})
 
   # Bad-input matrix, encoder stall and bounded memory through the nodelet's message pipeline

@@ -61,13 +61,16 @@ if(CATKIN_ENABLE_TESTING)
   set(_config_def ASV_MAP_ANCHORING_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
   catkin_add_gtest(test_gauss_markov test/test_gauss_markov.cpp)
   target_link_libraries(test_gauss_markov ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
+  asv_sanitized_gtest(test_gauss_markov)
 
   catkin_add_gtest(test_params_and_files test/test_params_and_files.cpp)
   target_link_libraries(test_params_and_files ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
+  asv_sanitized_gtest(test_params_and_files)
   target_compile_definitions(test_params_and_files PRIVATE ${_config_def})
 
   catkin_add_gtest(test_sessions test/test_sessions.cpp)
   target_link_libraries(test_sessions ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
+  asv_sanitized_gtest(test_sessions)
   target_compile_definitions(test_sessions PRIVATE ${_config_def})
 
   catkin_add_gtest(test_anchor_session_cli test/test_anchor_session_cli.cpp)

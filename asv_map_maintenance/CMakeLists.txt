@@ -37,6 +37,7 @@ add_library(${PROJECT_NAME}_core
   src/params.cpp
   src/point_filters.cpp
   src/point_map.cpp
+  src/session_pose_graph.cpp
   src/text_cloud_io.cpp
 )
 target_link_libraries(${PROJECT_NAME}_core ${asv_common_LIBRARIES})
@@ -101,9 +102,10 @@ if(CATKIN_ENABLE_TESTING)
     ASV_SHARED_DIR_DEFAULT="${CMAKE_CURRENT_SOURCE_DIR}/../../shared"
     ASV_PACKAGE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   foreach(_test test_kd_tree test_icp_synthetic test_icp_real test_dynamic test_map_io test_config
-      test_maintainer test_dynamic_reuse test_dynamic_nearest)
+      test_maintainer test_dynamic_reuse test_dynamic_nearest test_pose_graph)
     catkin_add_gtest(${PROJECT_NAME}_${_test} test/${_test}.cpp test/test_scenes.cpp)
     target_link_libraries(${PROJECT_NAME}_${_test} ${PROJECT_NAME}_core ${GTEST_MAIN_LIBRARIES})
+    asv_sanitized_gtest(${PROJECT_NAME}_${_test})
     target_compile_definitions(${PROJECT_NAME}_${_test} PRIVATE ${ASV_TEST_DEFINITIONS})
   endforeach()
 
@@ -111,6 +113,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(${PROJECT_NAME}_test_map_io_kill test/test_map_io_kill.cpp)
   target_link_libraries(${PROJECT_NAME}_test_map_io_kill ${PROJECT_NAME}_core
     ${GTEST_MAIN_LIBRARIES})
+  asv_sanitized_gtest(${PROJECT_NAME}_test_map_io_kill)
 
   # Two sessions months apart on the simulator: missions written by asv_simulation's
   # simulate_mission, sweeps assembled by asv_laser_assembler's assemble_bag (test dependencies,

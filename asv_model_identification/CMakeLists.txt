@@ -67,12 +67,14 @@ endif()
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_fossen_model test/test_fossen_model.cpp)
   target_link_libraries(test_fossen_model ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
+  asv_sanitized_gtest(test_fossen_model)
   target_compile_definitions(test_fossen_model PRIVATE
     ASV_ESTIMATION_CONFIG_DIR="${ASV_ESTIMATION_CONFIG_DIR}"
     ASV_MODEL_IDENTIFICATION_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
 
   catkin_add_gtest(test_identifier test/test_identifier.cpp)
   target_link_libraries(test_identifier ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
+  asv_sanitized_gtest(test_identifier)
 endif()
 
 # Bags written at test time by asv_simulation's simulate_mission (TEST-ONLY linear Fossen mode);

@@ -83,12 +83,14 @@ if(CATKIN_ENABLE_TESTING)
   foreach(_test test_physics test_sensors test_frames test_config test_mission test_laser)
     catkin_add_gtest(${PROJECT_NAME}_${_test} test/${_test}.cpp)
     target_link_libraries(${PROJECT_NAME}_${_test} ${PROJECT_NAME}_core ${GTEST_MAIN_LIBRARIES})
+    asv_sanitized_gtest(${PROJECT_NAME}_${_test})
     target_compile_definitions(${PROJECT_NAME}_${_test} PRIVATE ASV_SCENARIO_DIR="${ASV_SCENARIO_DIR}")
   endforeach()
 
   # TEST-ONLY linear Fossen mode against its analytic solutions.
   catkin_add_gtest(${PROJECT_NAME}_test_linear_fossen test/test_linear_fossen.cpp)
   target_link_libraries(${PROJECT_NAME}_test_linear_fossen ${PROJECT_NAME}_core ${GTEST_MAIN_LIBRARIES})
+  asv_sanitized_gtest(${PROJECT_NAME}_test_linear_fossen)
   target_compile_definitions(${PROJECT_NAME}_test_linear_fossen PRIVATE
     ASV_SCENARIO_DIR="${ASV_SCENARIO_DIR}" ASV_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test")
 

@@ -19,3 +19,15 @@ if(ASV_SANITIZE)
     set(CMAKE_${_kind}_LINKER_FLAGS "${CMAKE_${_kind}_LINKER_FLAGS} -fsanitize=${ASV_SANITIZE}")
   endforeach()
 endif()
+
+# The sanitizer pass (make sanitize) builds the target asv_sanitized_tests and runs the tests
+# labelled `sanitize`: the unit tests of the ROS-free cores, where the memory and arithmetic of the
+# stack lives. Process-level tests (bags through whole pipelines) run once, in make test; under
+# ASan they would cost CI a second full build of every node for little more coverage.
+function(asv_sanitized_gtest target)
+  if(NOT TARGET asv_sanitized_tests)
+    add_custom_target(asv_sanitized_tests)
+  endif()
+  add_dependencies(asv_sanitized_tests ${target})
+  set_tests_properties(_ctest_${PROJECT_NAME}_gtest_${target} PROPERTIES LABELS sanitize)
+endfunction()

@@ -113,6 +113,21 @@ asv_map_anchoring::AnchorRecord readMapAnchor(const std::string& path, const std
   return r;
 }
 
+/// The summary line of the session's pose graph (or why the online map was kept).
+std::string describeOptimisation(const asv_map_maintenance::SessionOptimisation& r) {
+  std::ostringstream line;
+  if (!r.optimised) {
+    line << "Pose graph: not applied (" << r.error << "); the map is the one built online.";
+    return line.str();
+  }
+  line << std::setprecision(3) << "Pose graph: " << r.sweeps << " sweeps re-inserted at optimised "
+       << "poses; registrations kept: " << r.map_registrations_kept << " of " << r.map_registrations
+       << " to the earlier map, " << r.sweep_registrations_kept << " of " << r.sweep_registrations
+       << " sweep to sweep; change from online: median " << r.median_change_m << " m, max "
+       << r.max_change_m << " m.";
+  return line.str();
+}
+
 }  // namespace
 
 void loadProcessConfig(const std::string& path, ProcessOptions* o) {
@@ -642,6 +657,10 @@ ProcessSummary BagProcessor::run() {
        << " without pose.\n";
   }
   if (maintainer) {
+    // The session's sweep poses optimised together and the map rebuilt at them (pose_graph).
+    std::string pose_graph_line;
+    if (maintainer->params().pose_graph.enabled)
+      pose_graph_line = describeOptimisation(maintainer->optimiseSession());
     const mm::PointMap& map = maintainer->map();
     const auto static_idx = map.staticIndices();
     const auto dynamic_idx = map.dynamicIndices();
@@ -656,7 +675,8 @@ ProcessSummary BagProcessor::run() {
     mm::saveMap(map, o.output_dir + "/map_dynamic.pcd", &dynamic_idx);
     md << "\n## Map\n\n"
        << map.size() << " points (" << static_idx.size() << " static, " << dynamic_idx.size()
-       << " dynamic)"
+       << " dynamic, " << map.size() - static_idx.size() - dynamic_idx.size()
+       << " unknown: not re-observed enough to say)"
        << (o.previous_map.empty() ? ", new map" : ", continued from `" + o.previous_map + "`")
        << "; registrations: " << registrations_accepted << " accepted, " << registrations_rejected
        << " rejected (" << sweeps_extending << " of them, on unmapped shore, extended the map at "
@@ -665,6 +685,7 @@ ProcessSummary BagProcessor::run() {
       md << "; median correction " << ae::quantile(icp_correction_m, 0.5) << " m";
     md << ".\n";
     for (const auto& r : rejection_reasons) md << "- " << r.second << " x " << r.first << "\n";
+    if (!pose_graph_line.empty()) md << "\n" << pose_graph_line << "\n";
     std::ostringstream fed;
     for (const Filter& f : filters) {
       if (!f.fed_by_map) continue;

@@ -83,7 +83,7 @@ Sweep sweep30k(Eigen::Isometry3d* error) {
   *error = Eigen::Isometry3d::Identity();
   error->linear() = Eigen::AngleAxisd(0.02, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   error->translation() = Eigen::Vector3d(0.2, -0.15, 0.05);
-  asv_test::transformSweep(*error, &s);
+  asv_map_maintenance::transformSweep(*error, &s);
   return s;
 }
 

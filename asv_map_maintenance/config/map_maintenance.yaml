@@ -86,8 +86,11 @@ map:
   bootstrap_points: 2000        # [-] while the map is smaller, sweeps are merged at the prior pose (a first sweep seeing little shore must not freeze the map); default 2000
   extend_unexplored: true       # [-] a sweep rejected only for too little overlap (it sees unmapped shore) is merged at the prior pose, so the map follows the boat; default true
   rebuild_fraction: 0.1         # [-] rebuild the k-d tree when added points exceed this fraction; default 0.1
-  static_probability_threshold: 0.5   # [-] static map: P(dynamic) below this; default 0.5
-  dynamic_probability_threshold: 0.5  # [-] dynamic points: P(dynamic) at or above this; default 0.5
+  # Three states: static below the first, dynamic at or above the second, unknown between (the
+  # band must hold dynamic.prior_dynamic: a point not re-observed is unknown, never change). From
+  # the prior 0.5, one confirmation or one see-through whose weight w_v * w_d1 exceeds 1/3 decides.
+  static_probability_threshold: 0.4   # [-] static: P(dynamic) below this; default 0.4
+  dynamic_probability_threshold: 0.6  # [-] dynamic: P(dynamic) at or above this; default 0.6
   change_voxel_m: 0.5           # [m] voxel of the session change report; default 0.5
   change_min_points: 10         # [-] smaller appeared/vanished clusters are not reported; default 10
 
@@ -99,6 +102,18 @@ relocalization:                 # the first registrations of a session against a
   distinct_solution_m: 0.5      # [m] solutions further apart than this are distinct; default 0.5
   retry_period_s: 10.0          # [s] sweep time between two searches while unlocalised; default 10
   lost_after_s: 60.0            # [s] no registration for this long: the correction is stale, search again (0 = only at a session's start); default 60
+
+pose_graph:                     # the session's sweep poses optimised together, the map rebuilt at them
+  enabled: false                # at the end of a session (process_bag; the node's save_map) and every max_sweeps; default false (not yet shown to improve the seeds table)
+  source_translation_sigma_m: 2.0     # [m] absolute error of the pose source the sweeps were assembled with (GPS); default 2
+  source_rotation_sigma_rad: 0.05     # [rad] its attitude error; default 0.05
+  walk_translation_m_per_sqrt_s: 0.05 # [m/sqrt(s)] how fast that error drifts (relative motion over seconds is good); default 0.05
+  walk_rotation_rad_per_sqrt_s: 0.002 # [rad/sqrt(s)]; default 0.002
+  registration_floor_m: 0.05          # [m] added to a registration's std (ICP's own says mm, a sweep is distorted by cm); default 0.05
+  registration_floor_rad: 0.002       # [rad]; default 0.002
+  sweep_neighbours: 2                 # [-] each sweep is registered to this many sweeps before it (0 = to the earlier map only); default 2
+  outlier_chi2: 22.46                 # [-] a registration whose Mahalanobis^2 residual exceeds this is dropped (6 dof, p = 0.999); default 22.46
+  max_sweeps: 300                     # [-] sweeps held for the graph; reached, the window is optimised and another starts; default 300
 
 frame:                          # stored with a saved map; a map of another frame/datum is refused
   frame_id: map                 # default map

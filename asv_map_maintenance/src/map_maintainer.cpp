@@ -52,6 +52,8 @@ void MapMaintainer::reset() {
   localized_ = true;  // an empty map is built at the priors of this session
   last_relocalization_s_ = -1e300;
   last_accepted_s_ = -1e300;
+  held_.clear();
+  window_start_map_.reset();
 }
 
 void MapMaintainer::correctPose(const Eigen::Isometry3d& pose,
@@ -76,6 +78,8 @@ void MapMaintainer::loadMap(const std::string& path) {
   localized_ = map_->size() == 0;
   last_relocalization_s_ = -1e300;
   last_accepted_s_ = -1e300;
+  held_.clear();
+  window_start_map_.reset();
 }
 
 bool MapMaintainer::relocalize(const std::vector<Eigen::Vector3f>& points,
@@ -140,6 +144,22 @@ bool MapMaintainer::relocalize(const std::vector<Eigen::Vector3f>& points,
 }
 
 SweepOutcome MapMaintainer::processSweep(Sweep sweep, const Eigen::Isometry3d& prior_pose) {
+  const bool hold = mode_ == Mode::kMapping && params_.pose_graph.enabled;
+  const std::size_t held_before = held_.size();
+  if (hold) holdSweep(sweep, prior_pose);
+  SweepOutcome out = processSweepOnline(std::move(sweep), prior_pose);
+  if (hold && held_.size() > held_before) {
+    if (!out.processed) {
+      held_.pop_back();
+      if (held_.empty()) window_start_map_.reset();
+    } else {
+      finishHeld(out, prior_pose);
+    }
+  }
+  return out;
+}
+
+SweepOutcome MapMaintainer::processSweepOnline(Sweep sweep, const Eigen::Isometry3d& prior_pose) {
   SweepOutcome out;
   ++counters_.sweeps;
   out.corrected_pose = prior_pose;
@@ -233,23 +253,181 @@ SweepOutcome MapMaintainer::processSweep(Sweep sweep, const Eigen::Isometry3d& p
   // The registration covariance is about the prior base_link position (guess applied).
 
   if (mode_ == Mode::kMapping) {
-    const Eigen::Isometry3f T = correction_.cast<float>();
-    for (auto& p : sweep.points) p = T * p;
-    for (auto& o : sweep.origins) o = T * o;
-    if (params_.dynamic.use_no_return_rays && !sweep.no_return_ends.empty()) {
-      // The rays join the readings of the update only; the map grows from the points alone.
-      for (auto& e : sweep.no_return_ends) e = T * e;
-      for (auto& o : sweep.no_return_origins) o = T * o;
-      out.dynamic = dynamic_.update(withNoReturnReadings(sweep, params_.dynamic.no_return_range_m),
-                                    map_.get());
-      out.no_return_rays = sweep.no_return_ends.size();
-    } else {
-      out.dynamic = dynamic_.update(sweep, map_.get());
-    }
-    out.added = map_->addPoints(sweep.points, sweep.stamp_s, params_.dynamic.prior_dynamic);
-    out.index_rebuilt = map_->rebuildIndexIfStale();
+    transformSweep(correction_, &sweep);
+    insertSweep(&sweep, &out);
   }
   return out;
+}
+
+void MapMaintainer::insertSweep(Sweep* sweep, SweepOutcome* out) {
+  if (map_->size() <
+      static_cast<std::size_t>(std::max<std::int64_t>(1, params_.map.bootstrap_points))) {
+    out->added = map_->addPoints(sweep->points, sweep->stamp_s, params_.dynamic.prior_dynamic);
+    map_->rebuildIndex();
+    out->index_rebuilt = true;
+    return;
+  }
+  if (params_.dynamic.use_no_return_rays && !sweep->no_return_ends.empty()) {
+    // The rays join the readings of the update only; the map grows from the points alone.
+    out->dynamic = dynamic_.update(withNoReturnReadings(*sweep, params_.dynamic.no_return_range_m),
+                                   map_.get());
+    out->no_return_rays = sweep->no_return_ends.size();
+  } else {
+    out->dynamic = dynamic_.update(*sweep, map_.get());
+  }
+  out->added = map_->addPoints(sweep->points, sweep->stamp_s, params_.dynamic.prior_dynamic);
+  out->index_rebuilt = map_->rebuildIndexIfStale();
+}
+
+void MapMaintainer::holdSweep(const Sweep& sweep, const Eigen::Isometry3d& prior_pose) {
+  if (!prior_pose.matrix().allFinite()) return;  // refused by the online step anyway
+  HeldSweep held;
+  held.sweep = sweep;
+  try {
+    sanitizeSweep(&held.sweep, params_.reading_filters.min_range_m,
+                  params_.reading_filters.max_range_m);
+  } catch (const std::invalid_argument&) {
+    return;  // refused by the online step with the reason
+  }
+  if (held_.empty() && !map_->empty()) window_start_map_.reset(new PointMap(*map_));
+  held.prior_pose = prior_pose;
+  held_.push_back(std::move(held));
+}
+
+void MapMaintainer::finishHeld(const SweepOutcome& out, const Eigen::Isometry3d& prior_pose) {
+  held_.back().online_correction = out.corrected_pose * prior_pose.inverse();
+  held_.back().online_accepted = out.registration.accepted;
+  if (held_.size() >= static_cast<std::size_t>(params_.pose_graph_max_sweeps)) optimiseSession();
+}
+
+std::vector<GraphRegistration> MapMaintainer::graphRegistrations(
+    const std::vector<GraphNode>& nodes, SessionOptimisation* report) const {
+  std::vector<GraphRegistration> regs;
+  std::vector<std::vector<Eigen::Vector3f>> readings(held_.size());
+  for (std::size_t i = 0; i < held_.size(); ++i)
+    readings[i] = icp_.filterReading(held_[i].sweep.points);
+  // To the map as it was before the window (an earlier session's, fixed): absolute fixes. Sweeps
+  // that did not register online start from the nearest one in time that did.
+  if (window_start_map_ && window_start_map_->indexedCount() > 0) {
+    std::vector<int> accepted;
+    for (std::size_t i = 0; i < held_.size(); ++i)
+      if (held_[i].online_accepted) accepted.push_back(static_cast<int>(i));
+    for (std::size_t i = 0; i < held_.size(); ++i) {
+      int from = static_cast<int>(i);
+      for (int a : accepted)
+        if (std::abs(a - static_cast<int>(i)) < std::abs(from - static_cast<int>(i)) ||
+            !held_[from].online_accepted)
+          from = a;
+      const Eigen::Isometry3d guess = held_[from].online_correction;
+      const RegistrationResult r =
+          icp_.registerPoints(readings[i], *window_start_map_, guess,
+                              (guess * held_[i].prior_pose).translation(), false);
+      if (!r.accepted) continue;
+      GraphRegistration g;
+      g.node = static_cast<int>(i);
+      g.measured = correctionVector(r.transform, nodes[i].position_m);
+      g.covariance = r.covariance;
+      regs.push_back(g);
+      ++report->map_registrations;
+    }
+  }
+  // Sweep to sweep, both as assembled: partly constrained pairs (a straight bank) count, their
+  // free directions carry no information.
+  IcpParams pair_params = params_.icp;
+  pair_params.max_unconstrained_directions = 5;
+  const IcpRegistration pair_icp(params_.reading_filters, pair_params);
+  const int neighbours = params_.pose_graph.sweep_neighbours;
+  std::vector<std::unique_ptr<PointMap>> targets(held_.size());
+  for (std::size_t j = 0; j < held_.size(); ++j) {
+    for (int k = 1; k <= neighbours && k <= static_cast<int>(j); ++k) {
+      const std::size_t i = j - static_cast<std::size_t>(k);
+      if (!targets[i]) {
+        targets[i].reset(new PointMap(params_.map, params_.map_filters));
+        targets[i]->addPoints(readings[i], held_[i].sweep.stamp_s, params_.dynamic.prior_dynamic);
+        targets[i]->rebuildIndex();
+      }
+      const RegistrationResult r = pair_icp.registerPoints(
+          readings[j], *targets[i], Eigen::Isometry3d::Identity(), nodes[j].position_m, false);
+      if (!r.accepted) continue;
+      GraphRegistration g;
+      g.from = static_cast<int>(i);
+      g.node = static_cast<int>(j);
+      g.measured = correctionVector(r.transform, nodes[j].position_m);
+      g.covariance = r.covariance;
+      regs.push_back(g);
+      ++report->sweep_registrations;
+    }
+    if (j >= static_cast<std::size_t>(neighbours)) targets[j - neighbours].reset();
+  }
+  return regs;
+}
+
+void MapMaintainer::rebuildFromHeld(const PoseGraphSolution& solution,
+                                    const std::vector<GraphNode>& nodes) {
+  // Assigned in place: references to map() stay valid (the node and process_bag hold them).
+  const MapMetadata metadata = map_->metadata();
+  *map_ = window_start_map_ ? *window_start_map_ : PointMap(params_.map, params_.map_filters);
+  map_->metadata() = metadata;
+  for (std::size_t i = 0; i < held_.size(); ++i) {
+    const Eigen::Isometry3d T = correctionTransform(solution.corrections[i], nodes[i].position_m);
+    transformSweep(T, &held_[i].sweep);
+    SweepOutcome ignored;
+    insertSweep(&held_[i].sweep, &ignored);
+  }
+  map_->rebuildIndex();
+  correction_ = correctionTransform(solution.corrections.back(), nodes.back().position_m);
+}
+
+SessionOptimisation MapMaintainer::optimiseSession() {
+  SessionOptimisation report;
+  if (!params_.pose_graph.enabled) {
+    report.error = "pose_graph.enabled is false";
+    return report;
+  }
+  if (held_.empty()) {
+    report.error = "no sweep mapped since the last optimisation";
+    return report;
+  }
+  std::vector<GraphNode> nodes(held_.size());
+  for (std::size_t i = 0; i < held_.size(); ++i) {
+    nodes[i].stamp_s = held_[i].sweep.stamp_s;
+    nodes[i].position_m = held_[i].prior_pose.translation();
+  }
+  report.sweeps = nodes.size();
+  PoseGraphSolution solution;
+  try {
+    const std::vector<GraphRegistration> regs = graphRegistrations(nodes, &report);
+    solution = solvePoseGraph(nodes, regs, params_.pose_graph);
+    for (std::size_t k = 0; k < regs.size(); ++k) {
+      if (!solution.registration_kept[k]) continue;
+      ++(regs[k].from < 0 ? report.map_registrations_kept : report.sweep_registrations_kept);
+    }
+  } catch (const std::invalid_argument& e) {
+    report.error = e.what();
+  }
+  if (!solution.solved) {
+    if (report.error.empty()) report.error = "the pose graph is singular; the online map is kept";
+    held_.clear();
+    window_start_map_.reset();
+    return report;
+  }
+  std::vector<double> changes;
+  for (std::size_t i = 0; i < held_.size(); ++i) {
+    const Eigen::Isometry3d T = correctionTransform(solution.corrections[i], nodes[i].position_m);
+    const Eigen::Vector3d p = nodes[i].position_m;
+    changes.push_back((T * p - held_[i].online_correction * p).norm());
+    report.stamps_s.push_back(nodes[i].stamp_s);
+    report.corrected_poses.push_back(T * held_[i].prior_pose);
+  }
+  std::vector<double> sorted = changes;
+  std::sort(sorted.begin(), sorted.end());
+  report.median_change_m = sorted[sorted.size() / 2];
+  report.max_change_m = sorted.back();
+  rebuildFromHeld(solution, nodes);
+  held_.clear();
+  window_start_map_.reset();
+  report.optimised = true;
+  return report;
 }
 
 }  // namespace asv_map_maintenance

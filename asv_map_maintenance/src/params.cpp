@@ -84,6 +84,13 @@ MapMaintenanceParams readParams(asv_common::StrictConfig* c, const std::string& 
     c->addError(k("map.dynamic_probability_threshold"),
                 "must not be below static_probability_threshold");
   }
+  // A point nobody has re-observed must be unknown, never static or change.
+  if (!(m.static_probability_threshold <= d.prior_dynamic &&
+        d.prior_dynamic < m.dynamic_probability_threshold)) {
+    c->addError(k("map.static_probability_threshold"),
+                "the band [static_probability_threshold, dynamic_probability_threshold) must "
+                "hold dynamic.prior_dynamic (a point not re-observed is unknown)");
+  }
 
   auto& r = p.relocalization;
   r.enabled = c->getBool(k("relocalization.enabled"));
@@ -96,6 +103,21 @@ MapMaintenanceParams readParams(asv_common::StrictConfig* c, const std::string& 
   if (r.search_radius_m / r.grid_step_m > 20.0)
     c->addError(k("relocalization.grid_step_m"),
                 "more than 20 steps per side of the search (over 1600 registrations per search)");
+
+  auto& g = p.pose_graph;
+  g.enabled = c->getBool(k("pose_graph.enabled"));
+  g.source_translation_sigma_m =
+      c->getDouble(k("pose_graph.source_translation_sigma_m"), 1e-3, 1e4);
+  g.source_rotation_sigma_rad = c->getDouble(k("pose_graph.source_rotation_sigma_rad"), 1e-5, 10.0);
+  g.walk_translation_m_per_sqrt_s =
+      c->getDouble(k("pose_graph.walk_translation_m_per_sqrt_s"), 1e-5, 100.0);
+  g.walk_rotation_rad_per_sqrt_s =
+      c->getDouble(k("pose_graph.walk_rotation_rad_per_sqrt_s"), 1e-7, 10.0);
+  g.registration_floor_m = c->getDouble(k("pose_graph.registration_floor_m"), 1e-4, 100.0);
+  g.registration_floor_rad = c->getDouble(k("pose_graph.registration_floor_rad"), 1e-6, 1.0);
+  g.sweep_neighbours = c->getInt(k("pose_graph.sweep_neighbours"), 0, 20);
+  g.outlier_chi2 = c->getDouble(k("pose_graph.outlier_chi2"), 1.0, 1e6);
+  p.pose_graph_max_sweeps = c->getInt(k("pose_graph.max_sweeps"), 2, 100000);
 
   auto& f = p.frame;
   f.frame_id = c->getString(k("frame.frame_id"));

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <numeric>
 #include <random>
 #include <stdexcept>
@@ -65,6 +66,14 @@ std::vector<Eigen::Vector3f> randomSubsample(const std::vector<Eigen::Vector3f>&
   out.reserve(max_points);
   for (const auto i : order) out.push_back(points[i]);
   return out;
+}
+
+void transformSweep(const Eigen::Isometry3d& T, Sweep* sweep) {
+  const Eigen::Isometry3f Tf = T.cast<float>();
+  for (auto* cloud :
+       {&sweep->points, &sweep->origins, &sweep->no_return_ends, &sweep->no_return_origins}) {
+    for (auto& p : *cloud) p = Tf * p;
+  }
 }
 
 SweepRejections sanitizeSweep(Sweep* sweep, double min_range_m, double max_range_m) {

@@ -134,20 +134,44 @@ void PointMap::computeNormal(std::size_t i, std::vector<int>* idx, std::vector<f
   normals_[i] = eig.eigenvectors().col(0).cast<float>().normalized();
 }
 
-std::vector<std::size_t> PointMap::staticIndices() const {
+const char* pointStateName(PointState state) {
+  switch (state) {
+    case PointState::kStatic:
+      return "static";
+    case PointState::kDynamic:
+      return "dynamic";
+    case PointState::kUnknown:
+      break;
+  }
+  return "unknown";
+}
+
+PointState PointMap::state(std::size_t i) const {
+  if (p_dynamic_[i] < params_.static_probability_threshold) return PointState::kStatic;
+  if (p_dynamic_[i] >= params_.dynamic_probability_threshold) return PointState::kDynamic;
+  return PointState::kUnknown;
+}
+
+namespace {
+std::vector<std::size_t> indicesIn(const PointMap& map, PointState wanted) {
   std::vector<std::size_t> out;
-  for (std::size_t i = 0; i < p_dynamic_.size(); ++i) {
-    if (p_dynamic_[i] < params_.static_probability_threshold) out.push_back(i);
+  for (std::size_t i = 0; i < map.size(); ++i) {
+    if (map.state(i) == wanted) out.push_back(i);
   }
   return out;
 }
+}  // namespace
+
+std::vector<std::size_t> PointMap::staticIndices() const {
+  return indicesIn(*this, PointState::kStatic);
+}
 
 std::vector<std::size_t> PointMap::dynamicIndices() const {
-  std::vector<std::size_t> out;
-  for (std::size_t i = 0; i < p_dynamic_.size(); ++i) {
-    if (p_dynamic_[i] >= params_.dynamic_probability_threshold) out.push_back(i);
-  }
-  return out;
+  return indicesIn(*this, PointState::kDynamic);
+}
+
+std::vector<std::size_t> PointMap::unknownIndices() const {
+  return indicesIn(*this, PointState::kUnknown);
 }
 
 std::vector<std::size_t> PointMap::indicesWithin(const Eigen::Vector3f& center,

@@ -95,5 +95,15 @@ TEST(Config, BadKeysAreNamed) {
   EXPECT_NE(errorOf(replaced(yaml, "load_map_on_start: false", "load_map_on_start: true"))
                 .find("ros.map_file"),
             std::string::npos);
+  // A band of unknown that does not hold the prior would call never re-observed points static
+  // (or change): refused, and so is an empty band.
+  EXPECT_NE(errorOf(replaced(yaml, "static_probability_threshold: 0.4",
+                             "static_probability_threshold: 0.55"))
+                .find("map.static_probability_threshold"),
+            std::string::npos);
+  EXPECT_NE(errorOf(replaced(yaml, "dynamic_probability_threshold: 0.6",
+                             "dynamic_probability_threshold: 0.5"))
+                .find("prior_dynamic"),
+            std::string::npos);
   EXPECT_EQ(errorOf(yaml), "");
 }

@@ -54,7 +54,7 @@ TEST(IcpSynthetic, RecoversKnownTransformOnHarbourScene) {
   Sweep sweep = asv_test::castSweep(asv_test::harbourScene(), {1.f, 1.f, 1.5f}, {2.f, 1.f, 1.5f},
                                     pattern, 10.0);
   const Eigen::Isometry3d truth = makeTransform(0.05, 0.01, -0.015, {0.4, -0.3, 0.1});
-  asv_test::transformSweep(truth.inverse(), &sweep);
+  asv_map_maintenance::transformSweep(truth.inverse(), &sweep);
   IcpRegistration icp(p.reading_filters, p.icp);
   const RegistrationResult r =
       icp.registerPoints(sweep.points, map, Eigen::Isometry3d::Identity(), {1.5, 1.0, 1.5});
@@ -84,7 +84,7 @@ TEST(IcpSynthetic, SingleWallIsRejectedAsDegenerate) {
   Sweep sweep = asv_test::castSweep(asv_test::singleWallScene(), {0.f, 1.f, 1.5f}, {0.f, 1.f, 1.5f},
                                     pattern, 1.0);
   const Eigen::Isometry3d prior_error = makeTransform(0.0, 0.0, 0.0, {0.2, 0.5, 0.0});
-  asv_test::transformSweep(prior_error, &sweep);
+  asv_map_maintenance::transformSweep(prior_error, &sweep);
   IcpRegistration icp(p.reading_filters, p.icp);
   const RegistrationResult r =
       icp.registerPoints(sweep.points, map, Eigen::Isometry3d::Identity(), Eigen::Vector3d::Zero());
@@ -125,7 +125,7 @@ TEST(IcpSynthetic, CorrectionBeyondBoundIsRejected) {
   pattern.azimuth_step_rad = 0.0123f;
   Sweep sweep = asv_test::castSweep(asv_test::harbourScene(), {1.f, 1.f, 1.5f}, {1.f, 1.f, 1.5f},
                                     pattern, 1.0);
-  asv_test::transformSweep(makeTransform(0.0, 0.0, 0.0, {0.5, 0.0, 0.0}), &sweep);
+  asv_map_maintenance::transformSweep(makeTransform(0.0, 0.0, 0.0, {0.5, 0.0, 0.0}), &sweep);
   IcpRegistration icp(p.reading_filters, p.icp);
   const RegistrationResult r =
       icp.registerPoints(sweep.points, map, Eigen::Isometry3d::Identity(), Eigen::Vector3d::Zero());

@@ -28,7 +28,7 @@ Sweep assembledSweep(const Eigen::Isometry3d& truth, const Eigen::Isometry3d& pr
   pattern.range_noise_m = 0.005f;
   const Eigen::Vector3f o = (truth * Eigen::Vector3d(0, 0, 1.5)).cast<float>();
   Sweep s = asv_test::castSweep(asv_test::harbourScene(), o, o, pattern, stamp);
-  asv_test::transformSweep(prior * truth.inverse(), &s);
+  asv_map_maintenance::transformSweep(prior * truth.inverse(), &s);
   return s;
 }
 }  // namespace
@@ -292,7 +292,7 @@ TEST(MapMaintainer, RelocalizationRefusesAnAmbiguousPlace) {
     asv_map_maintenance::Sweep s = asv_test::castSweep(posts, o, o, pattern, t);
     Eigen::Isometry3d shift = Eigen::Isometry3d::Identity();
     shift.translation() = prior - truth;
-    asv_test::transformSweep(shift, &s);
+    asv_map_maintenance::transformSweep(shift, &s);
     return s;
   };
   MapMaintenanceParams p;
@@ -315,6 +315,125 @@ TEST(MapMaintainer, RelocalizationRefusesAnAmbiguousPlace) {
   EXPECT_NE(out.registration.reason.find("ambiguous"), std::string::npos);
   EXPECT_TRUE(mm.relocalizing());
   EXPECT_LT((out.corrected_pose.translation() - prior).norm(), 1e-9);  // the prior is kept
+  std::remove(path.c_str());
+}
+
+// Three states: what a second sweep re-observes becomes static, what lies beyond its reach keeps
+// the prior and is unknown, never change; the band's edges are the configured thresholds.
+TEST(MapMaintainer, PointsNotReobservedAreUnknownNeverChange) {
+  MapMaintenanceParams p;
+  MapMaintainer mm(p);
+  const Eigen::Isometry3d identity = Eigen::Isometry3d::Identity();
+  asv_test::ScanPattern pattern;
+  pattern.azimuth_step_rad = 0.0111f;
+  pattern.seed = 1;
+  const Eigen::Vector3f origin(0.f, 0.f, 1.5f);
+  const SweepOutcome first = mm.processSweep(
+      asv_test::castSweep(asv_test::harbourScene(), origin, origin, pattern, 1.0), identity);
+  ASSERT_TRUE(first.map_initialised);
+  EXPECT_EQ(mm.map().unknownIndices().size(), mm.map().size());  // nothing re-observed yet
+  pattern.max_range_m = 12.f;
+  pattern.seed = 2;
+  const SweepOutcome second = mm.processSweep(
+      asv_test::castSweep(asv_test::harbourScene(), origin, origin, pattern, 2.0), identity);
+  ASSERT_TRUE(second.registration.accepted) << second.registration.reason;
+  const PointMap& map = mm.map();
+  std::size_t near = 0, near_static = 0, near_dynamic = 0, far = 0, far_unknown = 0;
+  for (std::size_t i = 0; i < map.size(); ++i) {
+    const float range_m = (map.positions()[i] - origin).norm();
+    const PointState state = map.state(i);
+    if (range_m < 10.f) {
+      ++near;
+      near_static += state == PointState::kStatic ? 1 : 0;
+      near_dynamic += state == PointState::kDynamic ? 1 : 0;
+    } else if (range_m > 14.f) {
+      ++far;
+      far_unknown += state == PointState::kUnknown ? 1 : 0;
+    }
+  }
+  std::printf(
+      "[states] within 10 m: %zu points, %zu static, %zu dynamic; beyond 14 m: %zu, %zu unknown\n",
+      near, near_static, near_dynamic, far, far_unknown);
+  ASSERT_GT(near, 500u);
+  ASSERT_GT(far, 500u);
+  EXPECT_GE(near_static, near / 2);
+  EXPECT_LE(near_dynamic, near / 100);
+  EXPECT_EQ(far_unknown, far);
+  EXPECT_EQ(map.staticIndices().size() + map.dynamicIndices().size() + map.unknownIndices().size(),
+            map.size());
+
+  PointMap edges(p.map, p.map_filters);
+  for (const float p_dynamic : {0.1f, 0.4f, 0.5f, 0.6f, 0.9f})
+    edges.appendRaw(Eigen::Vector3f::Zero(), Eigen::Vector3f::UnitZ(), p_dynamic, 0, 0.0, 0.0);
+  EXPECT_EQ(edges.state(0), PointState::kStatic);
+  EXPECT_EQ(edges.state(1), PointState::kUnknown);
+  EXPECT_EQ(edges.state(2), PointState::kUnknown);
+  EXPECT_EQ(edges.state(3), PointState::kDynamic);
+  EXPECT_EQ(edges.state(4), PointState::kDynamic);
+  EXPECT_STREQ(pointStateName(edges.state(1)), "unknown");
+}
+
+// A session continued on an earlier map with the pose graph on: its sweeps, assembled with a
+// drifting prior, are re-inserted at optimised poses that match the truth; the earlier map is the
+// start of the rebuilt one; nothing held, or a refused sweep, leaves the map as it is.
+TEST(MapMaintainer, PoseGraphRebuildsTheSessionAtOptimisedPoses) {
+  MapMaintenanceParams p;
+  const std::string path = ::testing::TempDir() + "asv_pose_graph_map.pcd";
+  {
+    MapMaintainer first(p);
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Isometry3d truth = pose(0.05 * k, {1.0 * k, 0.5 * k, 0});
+      ASSERT_TRUE(first.processSweep(assembledSweep(truth, truth, 1.0 + k, k), truth).processed);
+    }
+    first.saveMap(path);
+  }
+  MapMaintenanceParams q = p;
+  q.pose_graph.enabled = true;
+  MapMaintainer mm(q);
+  mm.loadMap(path);
+  const std::size_t earlier_size = mm.map().size();
+  EXPECT_FALSE(mm.optimiseSession().optimised);  // nothing held yet
+  EXPECT_EQ(mm.map().size(), earlier_size);
+  std::vector<Eigen::Isometry3d, Eigen::aligned_allocator<Eigen::Isometry3d>> truths;
+  for (int k = 0; k < 5; ++k) {
+    const Eigen::Isometry3d truth = pose(0.04 * k, {0.8 * k, 0.4 * k, 0});
+    // The GPS/compass error drifts: 0.4 m, growing 5 cm per sweep, and 1.2 deg of yaw.
+    const Eigen::Isometry3d prior =
+        pose(0.04 * k + 0.02, truth.translation() + Eigen::Vector3d(0.4 + 0.05 * k, -0.3, 0));
+    truths.push_back(truth);
+    ASSERT_TRUE(
+        mm.processSweep(assembledSweep(truth, prior, 100.0 + 2 * k, 20 + k), prior).processed);
+  }
+  Eigen::Isometry3d nan_pose = Eigen::Isometry3d::Identity();
+  nan_pose.translation().x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(
+      mm.processSweep(assembledSweep(truths[0], truths[0], 120.0, 40), nan_pose).processed);
+  EXPECT_EQ(mm.heldSweeps(), 5u);  // the refused sweep is not held
+  const std::size_t online_size = mm.map().size();
+
+  const SessionOptimisation report = mm.optimiseSession();
+  ASSERT_TRUE(report.optimised) << report.error;
+  std::printf(
+      "[pose graph] %zu sweeps; kept %zu of %zu map and %zu of %zu sweep registrations; "
+      "change median %.4f m, max %.4f m; map %zu -> %zu points\n",
+      report.sweeps, report.map_registrations_kept, report.map_registrations,
+      report.sweep_registrations_kept, report.sweep_registrations, report.median_change_m,
+      report.max_change_m, online_size, mm.map().size());
+  EXPECT_EQ(report.sweeps, 5u);
+  EXPECT_GE(report.map_registrations_kept, 4u);
+  ASSERT_EQ(report.corrected_poses.size(), truths.size());
+  for (std::size_t k = 0; k < truths.size(); ++k) {
+    const Eigen::Isometry3d& found = report.corrected_poses[k];
+    EXPECT_LT((found.translation() - truths[k].translation()).norm(), 0.03) << "sweep " << k;
+    EXPECT_LT(Eigen::AngleAxisd(found.linear() * truths[k].linear().transpose()).angle(), 0.003);
+  }
+  EXPECT_GE(mm.map().size(), earlier_size);
+  EXPECT_LT(std::abs(static_cast<double>(mm.map().size()) - static_cast<double>(online_size)),
+            0.2 * static_cast<double>(online_size));
+  EXPECT_EQ(mm.heldSweeps(), 0u);
+  const SessionOptimisation again = mm.optimiseSession();
+  EXPECT_FALSE(again.optimised);
+  EXPECT_NE(again.error.find("no sweep"), std::string::npos) << again.error;
   std::remove(path.c_str());
 }
 

@@ -72,7 +72,7 @@ asv_map_maintenance::Sweep sweepAt(const Eigen::Isometry3d& truth, unsigned seed
   pattern.range_noise_m = 0.005f;
   const Eigen::Vector3f o = (truth * Eigen::Vector3d(0, 0, 1.5)).cast<float>();
   auto s = asv_test::castSweep(asv_test::harbourScene(), o, o, pattern, 0.0);
-  asv_test::transformSweep(truth.inverse(), &s);
+  asv_map_maintenance::transformSweep(truth.inverse(), &s);
   return s;
 }
 

@@ -125,14 +125,6 @@ void sampleSurfaces(const Scene& scene, float spacing_m, std::vector<Eigen::Vect
   }
 }
 
-void transformSweep(const Eigen::Isometry3d& T, asv_map_maintenance::Sweep* sweep) {
-  const Eigen::Isometry3f Tf = T.cast<float>();
-  for (auto& p : sweep->points) p = Tf * p;
-  for (auto& o : sweep->origins) o = Tf * o;
-  for (auto& e : sweep->no_return_ends) e = Tf * e;
-  for (auto& o : sweep->no_return_origins) o = Tf * o;
-}
-
 std::string sharedDirCandidate() {
   const char* env = std::getenv("ASV_SHARED_DIR");
   return env && *env ? std::string(env) : std::string(ASV_SHARED_DIR_DEFAULT);

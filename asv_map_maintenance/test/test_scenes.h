@@ -52,9 +52,6 @@ asv_map_maintenance::Sweep castSweep(const Scene& scene, const Eigen::Vector3f& 
 void sampleSurfaces(const Scene& scene, float spacing_m, std::vector<Eigen::Vector3f>* points,
                     std::vector<Eigen::Vector3f>* normals);
 
-/// Applies a rigid transform to points and origins (and the rays without return).
-void transformSweep(const Eigen::Isometry3d& T, asv_map_maintenance::Sweep* sweep);
-
 /// Shared-data folder: $ASV_SHARED_DIR, else the CMake default; empty if absent.
 std::string sharedDir();
 /// The folder sharedDir() looks for (for messages).

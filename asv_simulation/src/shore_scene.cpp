@@ -1,5 +1,6 @@
 #include "asv_simulation/shore_scene.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -236,6 +237,52 @@ RayHit ShoreScene::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, doub
   }
   best.range_m = best_t;
   if (!best.hit) best.range_m = best.water ? best_t : max_range_m;
+  return best;
+}
+
+namespace {
+
+// Distance from p to the surface of a solid oriented box (inside points: to the nearest face).
+double distanceToBox(const ShoreScene::Box& b, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d rel = p - b.center;
+  const Eigen::Vector3d local(b.cos_yaw * rel.x() + b.sin_yaw * rel.y(),
+                              -b.sin_yaw * rel.x() + b.cos_yaw * rel.y(), rel.z());
+  const Eigen::Vector3d outside = (local.cwiseAbs() - b.half_size).cwiseMax(0.0);
+  if (outside.squaredNorm() > 0.0) return outside.norm();
+  return (b.half_size - local.cwiseAbs()).minCoeff();
+}
+
+// Distance from p to the surface of a solid vertical cylinder.
+double distanceToCylinder(const ShoreScene::Cylinder& c, const Eigen::Vector3d& p) {
+  const double radial = (p.head<2>() - c.axis_xy).norm() - c.radius_m;  // < 0 inside
+  const double below = c.bottom_z_m - p.z(), above = p.z() - c.top_z_m;
+  const double axial = std::max(below, above);  // < 0 between the caps
+  if (radial <= 0.0 && axial <= 0.0) return -std::max(radial, axial);
+  return std::hypot(std::max(radial, 0.0), std::max(axial, 0.0));
+}
+
+}  // namespace
+
+ShoreScene::NearestSurface ShoreScene::nearestSurface(const Eigen::Vector3d& p) const {
+  NearestSurface best;
+  best.distance_m = std::numeric_limits<double>::infinity();
+  const auto consider = [&](double distance_m, int material, int box) {
+    if (distance_m < best.distance_m) best = NearestSurface{distance_m, material, box};
+  };
+  // The shore above the water: the half-plane north of the waterline.
+  const Eigen::Vector3d waterline_point(p.x(), shore_.waterline_north_m, 0.0);
+  const double along_slope =
+      (p - waterline_point)
+          .dot(Eigen::Vector3d(0.0, std::cos(shore_.slope_rad), std::sin(shore_.slope_rad)));
+  consider(along_slope >= 0.0 ? std::abs(shore_.normal_map.dot(p - waterline_point))
+                              : (p - waterline_point).norm(),
+           shore_.material, -1);
+  for (std::size_t i = 0; i < boxes_.size(); ++i) {
+    consider(distanceToBox(boxes_[i], p), boxes_[i].material, static_cast<int>(i));
+  }
+  for (const Cylinder& c : cylinders_) consider(distanceToCylinder(c, p), c.material, -1);
+  for (const Sphere& s : spheres_)
+    consider(std::abs((p - s.center).norm() - s.radius_m), s.material, -1);
   return best;
 }
 

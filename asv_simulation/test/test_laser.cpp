@@ -88,6 +88,58 @@ Scenario stillInFrontOfTheBoathouse() {
 
 }  // namespace
 
+// The truth map points are scored against: every ray's hit lies on the surface it names, and
+// analytic points off the surfaces are as far from them as the geometry says.
+TEST(ShoreScene, NearestSurfaceIsTheSurfaceARayHitsAndMeasuresAnalyticDistances) {
+  const ShoreScene scene("october");
+  Rng rng(3, kStreamLaser);
+  int hits = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const double yaw = 0.3 + 2.5 * k / 2000.0, pitch = -0.05 + 0.4 * ((k * 7) % 100) / 100.0;
+    const Eigen::Vector3d origin(60.0 + 0.05 * k, 62.0, 1.0);
+    const Eigen::Vector3d dir(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw),
+                              std::sin(pitch));
+    const RayHit hit = scene.cast(origin, dir, 80.0, &rng);
+    if (!hit.hit) continue;
+    ++hits;
+    const ShoreScene::NearestSurface nearest = scene.nearestSurface(origin + hit.range_m * dir);
+    EXPECT_LT(nearest.distance_m, 1e-9);
+    if (nearest.distance_m < 1e-9) {
+      EXPECT_EQ(nearest.material, hit.material) << k;
+    }
+  }
+  EXPECT_GT(hits, 500);  // 846 of these 2000 rays reach a surface within 80 m
+  // 0.5 m in front of the boathouse's front wall (y = 78 m), mid-height: that wall, that far.
+  ShoreScene::NearestSurface n = scene.nearestSurface(Eigen::Vector3d(110, 77.5, 2));
+  EXPECT_NEAR(n.distance_m, 0.5, 1e-12);
+  EXPECT_EQ(scene.material(n.material).name, "boathouse");
+  EXPECT_EQ(n.box, 0);
+  // Inside the boathouse, 1 m from its east wall (x = 115 m).
+  n = scene.nearestSurface(Eigen::Vector3d(114, 81, 2));
+  EXPECT_NEAR(n.distance_m, 1.0, 1e-12);
+  // 0.2 m above the sloped bank, measured along its normal.
+  const ShoreScene::SlopedShore& shore = scene.shore();
+  const Eigen::Vector3d on_bank(20.0, shore.waterline_north_m + 5.0,
+                                5.0 * std::tan(shore.slope_rad));
+  n = scene.nearestSurface(on_bank + 0.2 * shore.normal_map);
+  EXPECT_NEAR(n.distance_m, 0.2, 1e-9);
+  EXPECT_EQ(scene.material(n.material).name, "shore");
+  // Over open water, 3 m south of the waterline and 4 m up: 5 m from the bank's edge.
+  n = scene.nearestSurface(Eigen::Vector3d(20.0, shore.waterline_north_m - 3.0, 4.0));
+  EXPECT_NEAR(n.distance_m, 5.0, 1e-9);
+  // The reflective pole (radius 5 cm at (45, 70), 0.3-2.8 m): 0.15 m off its side, 0.2 m above.
+  n = scene.nearestSurface(Eigen::Vector3d(45.2, 70.0, 1.5));
+  EXPECT_NEAR(n.distance_m, 0.15, 1e-12);
+  EXPECT_EQ(scene.material(n.material).name, "reflective_pole");
+  n = scene.nearestSurface(Eigen::Vector3d(45.0, 70.0, 3.0));
+  EXPECT_NEAR(n.distance_m, 0.2, 1e-12);
+  // The moored boat: where it lies in October, April's scene has only water and air.
+  const ShoreScene april("april");
+  const Eigen::Vector3d october_boat = scene.boxes()[1].center + Eigen::Vector3d(0, 0, 0.4);
+  EXPECT_LT(scene.nearestSurface(october_boat).distance_m, 1e-9);
+  EXPECT_GT(april.nearestSurface(october_boat).distance_m, 1.0);
+}
+
 TEST(Laser, ScanAndEncoderTimingFollowTheUtm30lxAndTheNoddingMotor) {
   const Scenario scenario = stillInFrontOfTheBoathouse();
   Simulator simulator(scenario);

@@ -40,6 +40,19 @@ struct SweepOutcome {
   Eigen::Isometry3d corrected_pose = Eigen::Isometry3d::Identity();
 };
 
+/// What optimiseSession() did: the pose graph over the session's sweeps and the rebuilt map.
+struct SessionOptimisation {
+  bool optimised = false;  // false: disabled, no sweep held, or the graph failed (see error)
+  std::string error;       // why the map was left as built online
+  std::size_t sweeps = 0;  // nodes of the graph
+  std::size_t map_registrations = 0, map_registrations_kept = 0;      // to the earlier map
+  std::size_t sweep_registrations = 0, sweep_registrations_kept = 0;  // sweep to sweep
+  double median_change_m = 0.0;  // [m] |graph - online| correction at the sweeps' base positions
+  double max_change_m = 0.0;     // [m]
+  std::vector<double> stamps_s;  // per sweep
+  std::vector<Eigen::Isometry3d, Eigen::aligned_allocator<Eigen::Isometry3d>> corrected_poses;
+};
+
 struct MaintainerCounters {
   std::size_t sweeps = 0;
   std::size_t refused_sweeps = 0;  // bad stamps, empty or malformed sweeps
@@ -76,6 +89,14 @@ class MapMaintainer {
   /// No sweep of this session has registered against a map from an earlier one yet.
   bool relocalizing() const { return !localized_; }
 
+  /// The pose graph (params.pose_graph) over the sweeps mapped since the session started (or the
+  /// last call): optimised corrections, then the map rebuilt from the map as it was before them
+  /// with every held sweep re-inserted at its optimised pose (dynamic update, new points). On
+  /// failure the online map stays, and the reason is returned. Called by process_bag at the end
+  /// of a bag, by the node before saving, and by processSweep when pose_graph.max_sweeps are held.
+  SessionOptimisation optimiseSession();
+  std::size_t heldSweeps() const { return held_.size(); }
+
   const PointMap& map() const { return *map_; }
   PointMap& mapMutable() { return *map_; }
   const MapMaintenanceParams& params() const { return params_; }
@@ -98,6 +119,27 @@ class MapMaintainer {
   bool relocalize(const std::vector<Eigen::Vector3f>& points, const Eigen::Isometry3d& guess,
                   const Eigen::Isometry3d& prior_pose, RegistrationResult* found, std::string* why);
   MaintainerCounters counters_;
+
+  // Sweeps held for the pose graph, as assembled (sanitised, before any correction).
+  struct HeldSweep {
+    EIGEN_MAKE_ALIGNED_OPERATOR_NEW
+    Sweep sweep;
+    Eigen::Isometry3d prior_pose = Eigen::Isometry3d::Identity();
+    Eigen::Isometry3d online_correction = Eigen::Isometry3d::Identity();
+    bool online_accepted = false;
+  };
+  std::vector<HeldSweep, Eigen::aligned_allocator<HeldSweep>> held_;
+  /// The map before the held sweeps (null: they started an empty map).
+  std::unique_ptr<PointMap> window_start_map_;
+  SweepOutcome processSweepOnline(Sweep sweep, const Eigen::Isometry3d& prior_pose);
+  void holdSweep(const Sweep& sweep, const Eigen::Isometry3d& prior_pose);
+  void finishHeld(const SweepOutcome& out, const Eigen::Isometry3d& prior_pose);
+  std::vector<GraphRegistration> graphRegistrations(const std::vector<GraphNode>& nodes,
+                                                    SessionOptimisation* report) const;
+  void rebuildFromHeld(const PoseGraphSolution& solution, const std::vector<GraphNode>& nodes);
+  /// Inserts a sweep already in the map frame: dynamic update (when the map is large enough),
+  /// then its new points.
+  void insertSweep(Sweep* sweep, SweepOutcome* out);
 };
 
 }  // namespace asv_map_maintenance

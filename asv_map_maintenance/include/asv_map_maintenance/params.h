@@ -4,6 +4,8 @@
 // rule (Pomerleau et al. ICRA 2014) and map bookkeeping.
 #pragma once
 
+#include "asv_map_maintenance/session_pose_graph.h"
+
 #include <cstdint>
 #include <string>
 
@@ -89,8 +91,9 @@ struct MapParams {
   std::int64_t max_points = 5000000;          // [-] points beyond this are refused (counted)
   double rebuild_fraction = 0.1;              // [-] rebuild the search structure when the points
                                               //     added since the last build exceed this fraction
-  double static_probability_threshold = 0.5;  // [-] static map: P(dynamic) below this
-  double dynamic_probability_threshold = 0.5;  // [-] dynamic points: P(dynamic) at or above this
+  double static_probability_threshold = 0.4;  // [-] static: P(dynamic) below this
+  double dynamic_probability_threshold = 0.6;  // [-] dynamic: P(dynamic) at or above this;
+                                               //     between the two (the prior): unknown
   double change_voxel_m = 0.5;                 // [m] voxel of the session change report
   int change_min_points = 10;                  // [-] smaller appeared/vanished clusters are ignored
 };
@@ -142,6 +145,11 @@ struct MapMaintenanceParams {
   DynamicParams dynamic;
   MapParams map;
   RelocalizationParams relocalization;
+  /// The session's sweep poses optimised together and the map rebuilt from them (pose_graph).
+  PoseGraphParams pose_graph;
+  /// [-] sweeps kept for the pose graph; when reached, the window is optimised and a new one
+  ///     starts (bounds the memory of long sessions)
+  int pose_graph_max_sweeps = 300;
   MapFrameParams frame;
 };
 

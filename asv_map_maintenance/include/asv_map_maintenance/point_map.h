@@ -19,6 +19,12 @@
 
 namespace asv_map_maintenance {
 
+/// What the map says of a point. Unknown: its evidence has not moved P(dynamic) out of the band
+/// [static_probability_threshold, dynamic_probability_threshold) that holds the prior of a new
+/// point (a point never re-observed); unknown is never reported as change.
+enum class PointState { kStatic, kDynamic, kUnknown };
+const char* pointStateName(PointState state);
+
 /// Metadata saved with a map.
 struct MapMetadata {
   std::string frame_id = "map";
@@ -80,9 +86,12 @@ class PointMap {
   const MapMetadata& metadata() const { return metadata_; }
   const MapParams& params() const { return params_; }
 
-  /// Indices of the points with P(dynamic) < static threshold / >= dynamic threshold.
+  /// Static: P(dynamic) < static threshold; dynamic: P(dynamic) >= dynamic threshold; else unknown.
+  PointState state(std::size_t i) const;
+  /// Indices of the points in each state.
   std::vector<std::size_t> staticIndices() const;
   std::vector<std::size_t> dynamicIndices() const;
+  std::vector<std::size_t> unknownIndices() const;
   /// Indices of the points within radius_m of center (uses the tree for indexed points).
   std::vector<std::size_t> indicesWithin(const Eigen::Vector3f& center, double radius_m) const;
 

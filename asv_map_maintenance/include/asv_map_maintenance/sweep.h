@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <cstddef>
 #include <string>
@@ -21,6 +22,9 @@ struct Sweep {
   std::vector<Eigen::Vector3f> no_return_ends;
   std::vector<Eigen::Vector3f> no_return_origins;
 };
+
+/// Moves a sweep rigidly (points, origins, rays without return): T maps its frame into the target.
+void transformSweep(const Eigen::Isometry3d& T, Sweep* sweep);
 
 /// Counts of points dropped by sanitizeSweep.
 struct SweepRejections {

@@ -248,6 +248,15 @@ bool MapMaintenanceRos::onSaveMap(MapFile::Request& req, MapFile::Response& res)
   }
   std::lock_guard<std::mutex> lock(mutex_);
   try {
+    if (maintainer_->params().pose_graph.enabled) {
+      const SessionOptimisation graph = maintainer_->optimiseSession();
+      if (graph.optimised)
+        NODELET_INFO("pose graph: %zu sweeps re-inserted at optimised poses (median change %.3f m)",
+                     graph.sweeps, graph.median_change_m);
+      else
+        NODELET_WARN("pose graph not applied (%s); the map built online is saved",
+                     graph.error.c_str());
+    }
     const PointMap& map = maintainer_->map();
     maintainer_->saveMap(path);
     const auto static_idx = map.staticIndices();
@@ -257,7 +266,9 @@ bool MapMaintenanceRos::onSaveMap(MapFile::Request& req, MapFile::Response& res)
     res.success = true;
     res.message = "saved " + std::to_string(map.size()) + " points to " + path + " (" +
                   std::to_string(static_idx.size()) + " static, " +
-                  std::to_string(dynamic_idx.size()) + " dynamic alongside)";
+                  std::to_string(dynamic_idx.size()) + " dynamic alongside, " +
+                  std::to_string(map.size() - static_idx.size() - dynamic_idx.size()) +
+                  " unknown in neither)";
     NODELET_INFO("%s", res.message.c_str());
   } catch (const std::exception& e) {
     res.success = false;

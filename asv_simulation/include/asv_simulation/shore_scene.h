@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,17 @@ class ShoreScene {
   RayHit cast(const Eigen::Vector3d& origin_map, const Eigen::Vector3d& direction_map,
               double max_range_m, Rng* rng, const Candidates* candidates = nullptr) const;
   const SurfaceMaterial& material(int index) const { return materials_[index]; }
+  std::size_t materialCount() const { return materials_.size(); }
+
+  /// The surface closest to a point: the truth a map point is scored against (every surface the
+  /// laser can return from; the water returns nothing and is not one). The shore counts above
+  /// the water only.
+  struct NearestSurface {
+    double distance_m = 0.0;  // [m] to the closest point of that surface
+    int material = -1;        // index into material()
+    int box = -1;             // index into boxes() when the surface is a box, else -1
+  };
+  NearestSurface nearestSurface(const Eigen::Vector3d& point_map) const;
   int materialIndex(const std::string& name) const;
 
   // Primitives are public so tests can aim at them.

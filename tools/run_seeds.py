@@ -1,0 +1,136 @@
+#!/usr/bin/env python3
+"""The shore map judged on many seeds (`make seeds`): single sessions of windy_waves seeds 1-10
+and calm_day seeds 1-5, and three-session chains (October, April, October) with other seed
+triples, each simulated, processed by process_bag and scored by score_map against the scene truth.
+Prints one Markdown table and writes it, with every run's folder, under the results directory.
+
+Usage: run_seeds.py RESULTS_DIR [--jobs N] [--quick]
+  --jobs   runs in parallel (default: the number of cores)
+  --quick  windy_waves seeds 1-2 and one chain only (a smoke test of the table)
+Run inside the devel environment (make seeds does that)."""
+import argparse
+import concurrent.futures
+import os
+import re
+import subprocess
+import sys
+
+import yaml
+
+EPOCHS = {"october": "2013-10-10T10:00:00Z", "april": "2014-04-16T10:00:00Z",
+          "october2014": "2014-10-09T10:00:00Z"}
+SCENES = {"october": "october", "april": "april", "october2014": "october"}
+CHAIN = ["october", "april", "october2014"]
+
+
+def run(cmd, log):
+    with open(log, "ab") as out:
+        subprocess.run(cmd, check=True, stdout=out, stderr=subprocess.STDOUT)
+
+
+def registrations(summary_md):
+    text = open(summary_md).read()
+    m = re.search(r"registrations: (\d+) accepted, (\d+) rejected", text)
+    return (int(m.group(1)), int(m.group(2))) if m else (0, 0)
+
+
+def session(folder, scenario, seed, name, previous_map, scenes_so_far):
+    """Simulates, processes and scores one session; returns its row."""
+    os.makedirs(folder, exist_ok=True)
+    log = os.path.join(folder, "log.txt")
+    bag = os.path.join(folder, "mission.bag")
+    run(["rosrun", "asv_simulation", "simulate_mission", "--scenario", scenario,
+         "--session", SCENES[name], "--start-epoch", EPOCHS[name], "--seed", str(seed),
+         "--output", bag], log)
+    cmd = ["rosrun", "asv_headless", "process_bag", "--input", bag, "--output", folder, "--quiet"]
+    if previous_map:
+        cmd += ["--previous-map", previous_map]
+    run(cmd, log)
+    os.remove(bag)  # the bag is reproducible from the seed; keep the folder small
+    score_yaml = os.path.join(folder, "score.yaml")
+    with open(os.path.join(folder, "score.md"), "wb") as out:
+        subprocess.run(["rosrun", "asv_headless", "score_map", "--map",
+                        os.path.join(folder, "map.pcd"), "--sessions", ",".join(scenes_so_far),
+                        "--registrations", os.path.join(folder, "registrations.csv"),
+                        "--truth", os.path.join(folder, "trajectories", "ground_truth.tum"),
+                        "--yaml", score_yaml], check=True, stdout=out)
+    score = yaml.safe_load(open(score_yaml))
+    accepted, rejected = registrations(os.path.join(folder, "summary.md"))
+    score.update(accepted=accepted, sweeps=accepted + rejected)
+    return score
+
+
+def single(results, scenario_dir, scenario, seed):
+    folder = os.path.join(results, "%s_%d" % (scenario, seed))
+    row = session(folder, os.path.join(scenario_dir, scenario + ".yaml"), seed, "october", None,
+                  ["october"])
+    return [("%s seed %d" % (scenario, seed), row)]
+
+
+def chain(results, scenario_dir, seeds):
+    rows, previous, scenes = [], None, []
+    tag = "chain_" + "_".join(str(s) for s in seeds)
+    for name, seed in zip(CHAIN, seeds):
+        folder = os.path.join(results, tag, name)
+        scenes.append(SCENES[name])
+        rows.append(("%s %s (seed %d)" % (tag, name, seed),
+                     session(folder, os.path.join(scenario_dir, "windy_waves.yaml"), seed, name,
+                             previous, list(scenes))))
+        previous = os.path.join(folder, "map.pcd")
+    return rows
+
+
+def pct(x):
+    return "-" if x is None or x != x else "%.1f" % (100.0 * x)
+
+
+def table(rows):
+    lines = ["| run | registrations accepted / sweeps | over 1 m off | error median / max [m] | "
+             "SA [%] | DA [%] | static unknown [%] | changed unknown [%] | no surface [%] | "
+             "boathouse RMS [cm] | map offset [m] |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for name, r in rows:
+        offset = r.get("map_offset_m", [0, 0, 0])
+        lines.append("| %s | %d / %d | %d | %.2f / %.2f | %s | %s | %s | %s | %s | %.1f | (%.2f, %.2f, %.2f) |" % (
+            name, r["accepted"], r["sweeps"], r.get("registrations_over_bound", 0),
+            r.get("registration_error_median_m", 0.0), r.get("registration_error_max_m", 0.0),
+            pct(r["static_accuracy"]), pct(r["dynamic_accuracy"]), pct(r["static_unknown_share"]),
+            pct(r["changed_unknown_share"]), pct(r["no_surface_share"]),
+            100.0 * r["boathouse_rms_m"] if r["boathouse_rms_m"] == r["boathouse_rms_m"] else float("nan"),
+            offset[0], offset[1], offset[2]))
+    return "\n".join(lines) + "\n"
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("results")
+    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    parser.add_argument("--quick", action="store_true")
+    args = parser.parse_args()
+    scenario_dir = os.path.join(
+        subprocess.check_output(["rospack", "find", "asv_simulation"], text=True).strip(),
+        "config", "scenarios")
+    results = os.path.abspath(args.results)
+    os.makedirs(results, exist_ok=True)
+    if args.quick:
+        jobs = [("single", "windy_waves", s) for s in (1, 2)] + [("chain", (4, 5, 6))]
+    else:
+        jobs = ([("single", "windy_waves", s) for s in range(1, 11)] +
+                [("single", "calm_day", s) for s in range(1, 6)] +
+                [("chain", t) for t in ((4, 5, 6), (7, 8, 9), (11, 12, 13))])
+    with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
+        futures = [pool.submit(single, results, scenario_dir, j[1], j[2]) if j[0] == "single"
+                   else pool.submit(chain, results, scenario_dir, j[1]) for j in jobs]
+        rows = [row for f in futures for row in f.result()]
+    text = table(rows)
+    tmp = os.path.join(results, ".seeds.md.tmp")
+    with open(tmp, "w") as out:
+        out.write("# The shore map on many seeds (tools/run_seeds.py)\n\n" + text)
+        out.flush()
+        os.fsync(out.fileno())
+    os.replace(tmp, os.path.join(results, "seeds.md"))
+    sys.stdout.write(text)
+
+
+if __name__ == "__main__":
+    main()
