@@ -51,4 +51,10 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_registration_consistency PRIVATE
     PROCESS_BAG_EXECUTABLE="$<TARGET_FILE:process_bag>")
   add_dependencies(test_registration_consistency process_bag)
+
+  # score_map's scorer on maps cast on the scene's surfaces with a known offset and known states.
+  catkin_add_gtest(test_map_truth_score test/test_map_truth_score.cpp)
+  target_include_directories(test_map_truth_score PRIVATE src)
+  target_link_libraries(test_map_truth_score ${PROJECT_NAME}_truth_score ${catkin_LIBRARIES}
+    ${GTEST_MAIN_LIBRARIES})
 endif()
