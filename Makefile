@@ -61,7 +61,8 @@ soak: build
 	$(WITH_ENV) $(ROOT)/tools/run_soak.sh $(RESULTS)/soak $(SOAK_HOURS)
 
 # The ROS-free cores' unit tests (CMake: asv_sanitized_gtest) under AddressSanitizer +
-# UndefinedBehaviorSanitizer, in their own build space; only what those tests link is built.
+# UndefinedBehaviorSanitizer, in their own build space; only what those tests link is built. They
+# share no files or ports, so they run in parallel.
 SAN_BUILD := $(ROOT)/build_sanitize
 SAN_DEVEL := $(ROOT)/devel_sanitize
 sanitize: deps
@@ -72,7 +73,7 @@ sanitize: deps
 	  -DPython3_EXECUTABLE=/usr/bin/python3 -DASV_SANITIZE=address,undefined -j$(JOBS) asv_sanitized_tests
 	cd $(SAN_BUILD) && set +u && source $(SAN_DEVEL)/setup.bash && \
 	  ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-	  ctest --output-on-failure -L sanitize
+	  ctest --output-on-failure -L sanitize -j$(JOBS)
 
 # libFuzzer targets (fuzz/): the map loader, the strict config loaders, the scan + encoder path.
 FUZZ_SECONDS ?= 180

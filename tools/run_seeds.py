@@ -4,9 +4,11 @@ and calm_day seeds 1-5, and three-session chains (October, April, October) with 
 triples, each simulated, processed by process_bag and scored by score_map against the scene truth.
 Prints one Markdown table and writes it, with every run's folder, under the results directory.
 
-Usage: run_seeds.py RESULTS_DIR [--jobs N] [--quick]
-  --jobs   runs in parallel (default: the number of cores)
-  --quick  windy_waves seeds 1-2 and one chain only (a smoke test of the table)
+Usage: run_seeds.py RESULTS_DIR [--jobs N] [--quick] [--config HEADLESS_YAML]
+  --jobs    runs in parallel (default: the number of cores)
+  --quick   windy_waves seeds 1-2 and one chain only (a smoke test of the table)
+  --config  process_bag's options (default launch_files/config/headless.yaml); its map.config
+            also classifies the points for score_map
 Run inside the devel environment (make seeds does that)."""
 import argparse
 import concurrent.futures
@@ -34,6 +36,9 @@ def registrations(summary_md):
     return (int(m.group(1)), int(m.group(2))) if m else (0, 0)
 
 
+OPTIONS = {"config": None, "map_config": None}
+
+
 def session(folder, scenario, seed, name, previous_map, scenes_so_far):
     """Simulates, processes and scores one session; returns its row."""
     os.makedirs(folder, exist_ok=True)
@@ -45,6 +50,8 @@ def session(folder, scenario, seed, name, previous_map, scenes_so_far):
     cmd = ["rosrun", "asv_headless", "process_bag", "--input", bag, "--output", folder, "--quiet"]
     if previous_map:
         cmd += ["--previous-map", previous_map]
+    if OPTIONS["config"]:
+        cmd += ["--config", OPTIONS["config"]]
     run(cmd, log)
     os.remove(bag)  # the bag is reproducible from the seed; keep the folder small
     score_yaml = os.path.join(folder, "score.yaml")
@@ -53,7 +60,9 @@ def session(folder, scenario, seed, name, previous_map, scenes_so_far):
                         os.path.join(folder, "map.pcd"), "--sessions", ",".join(scenes_so_far),
                         "--registrations", os.path.join(folder, "registrations.csv"),
                         "--truth", os.path.join(folder, "trajectories", "ground_truth.tum"),
-                        "--yaml", score_yaml], check=True, stdout=out)
+                        "--yaml", score_yaml] +
+                       (["--map-config", OPTIONS["map_config"]] if OPTIONS["map_config"] else []),
+                       check=True, stdout=out)
     score = yaml.safe_load(open(score_yaml))
     accepted, rejected = registrations(os.path.join(folder, "summary.md"))
     score.update(accepted=accepted, sweeps=accepted + rejected)
@@ -106,7 +115,14 @@ def main():
     parser.add_argument("results")
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     parser.add_argument("--quick", action="store_true")
+    parser.add_argument("--config")
     args = parser.parse_args()
+    if args.config:
+        OPTIONS["config"] = os.path.abspath(args.config)
+        with open(args.config) as f:
+            map_config = (yaml.safe_load(f).get("map") or {}).get("config") or ""
+        if map_config:
+            OPTIONS["map_config"] = os.path.abspath(map_config)  # as process_bag reads it
     scenario_dir = os.path.join(
         subprocess.check_output(["rospack", "find", "asv_simulation"], text=True).strip(),
         "config", "scenarios")

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace asv_map_maintenance {
@@ -303,6 +304,11 @@ void MapMaintainer::finishHeld(const SweepOutcome& out, const Eigen::Isometry3d&
 std::vector<GraphRegistration> MapMaintainer::graphRegistrations(
     const std::vector<GraphNode>& nodes, SessionOptimisation* report) const {
   std::vector<GraphRegistration> regs;
+  // Partly constrained registrations count (a straight bank): their free directions carry no
+  // information (ICP's covariance), so the other factors decide there.
+  IcpParams graph_params = params_.icp;
+  graph_params.max_unconstrained_directions = 5;
+  const IcpRegistration graph_icp(params_.reading_filters, graph_params);
   std::vector<std::vector<Eigen::Vector3f>> readings(held_.size());
   for (std::size_t i = 0; i < held_.size(); ++i)
     readings[i] = icp_.filterReading(held_[i].sweep.points);
@@ -313,15 +319,19 @@ std::vector<GraphRegistration> MapMaintainer::graphRegistrations(
     for (std::size_t i = 0; i < held_.size(); ++i)
       if (held_[i].online_accepted) accepted.push_back(static_cast<int>(i));
     for (std::size_t i = 0; i < held_.size(); ++i) {
-      int from = static_cast<int>(i);
-      for (int a : accepted)
-        if (std::abs(a - static_cast<int>(i)) < std::abs(from - static_cast<int>(i)) ||
-            !held_[from].online_accepted)
+      int from = static_cast<int>(i);  // no accepted sweep at all: its own online correction
+      int best_gap = std::numeric_limits<int>::max();
+      for (int a : accepted) {
+        const int gap = std::abs(a - static_cast<int>(i));
+        if (gap < best_gap) {
+          best_gap = gap;
           from = a;
+        }
+      }
       const Eigen::Isometry3d guess = held_[from].online_correction;
       const RegistrationResult r =
-          icp_.registerPoints(readings[i], *window_start_map_, guess,
-                              (guess * held_[i].prior_pose).translation(), false);
+          graph_icp.registerPoints(readings[i], *window_start_map_, guess,
+                                   (guess * held_[i].prior_pose).translation(), false);
       if (!r.accepted) continue;
       GraphRegistration g;
       g.node = static_cast<int>(i);
@@ -331,11 +341,7 @@ std::vector<GraphRegistration> MapMaintainer::graphRegistrations(
       ++report->map_registrations;
     }
   }
-  // Sweep to sweep, both as assembled: partly constrained pairs (a straight bank) count, their
-  // free directions carry no information.
-  IcpParams pair_params = params_.icp;
-  pair_params.max_unconstrained_directions = 5;
-  const IcpRegistration pair_icp(params_.reading_filters, pair_params);
+  // Sweep to sweep, both as assembled.
   const int neighbours = params_.pose_graph.sweep_neighbours;
   std::vector<std::unique_ptr<PointMap>> targets(held_.size());
   for (std::size_t j = 0; j < held_.size(); ++j) {
@@ -346,7 +352,7 @@ std::vector<GraphRegistration> MapMaintainer::graphRegistrations(
         targets[i]->addPoints(readings[i], held_[i].sweep.stamp_s, params_.dynamic.prior_dynamic);
         targets[i]->rebuildIndex();
       }
-      const RegistrationResult r = pair_icp.registerPoints(
+      const RegistrationResult r = graph_icp.registerPoints(
           readings[j], *targets[i], Eigen::Isometry3d::Identity(), nodes[j].position_m, false);
       if (!r.accepted) continue;
       GraphRegistration g;

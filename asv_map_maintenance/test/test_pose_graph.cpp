@@ -142,7 +142,8 @@ TEST(SessionPoseGraph, RefusesBadInputWithAMessage) {
   Scenario s = drift(5);
   std::vector<mm::GraphRegistration> regs{relative(s, 3, 1, 0.01)};  // backwards in time
   EXPECT_THROW(mm::solvePoseGraph(s.nodes, regs, mm::PoseGraphParams()), std::invalid_argument);
-  regs = {absolute(s, 9, 0.01)};  // no such node
+  regs = {absolute(s, 1, 0.01)};
+  regs[0].node = 9;  // no such node
   EXPECT_THROW(mm::solvePoseGraph(s.nodes, regs, mm::PoseGraphParams()), std::invalid_argument);
   regs = {absolute(s, 1, 0.01)};
   regs[0].measured(2) = std::nan("");
