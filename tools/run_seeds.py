@@ -39,6 +39,21 @@ def registrations(summary_md):
 OPTIONS = {"config": None, "map_config": None}
 
 
+def laser_on(scenario, results):
+    """The scenario with its nodding laser on (calm_day ships with it off), written beside the
+    results; others as they are."""
+    with open(scenario) as f:
+        config = yaml.safe_load(f)
+    if config["laser"]["enabled"]:
+        return scenario
+    config["laser"]["enabled"] = True
+    path = os.path.join(results, "laser_on_" + os.path.basename(scenario))
+    with open(path + ".tmp", "w") as f:
+        yaml.safe_dump(config, f)
+    os.replace(path + ".tmp", path)
+    return path
+
+
 def session(folder, scenario, seed, name, previous_map, scenes_so_far):
     """Simulates, processes and scores one session; returns its row."""
     os.makedirs(folder, exist_ok=True)
@@ -53,7 +68,10 @@ def session(folder, scenario, seed, name, previous_map, scenes_so_far):
     if OPTIONS["config"]:
         cmd += ["--config", OPTIONS["config"]]
     run(cmd, log)
-    os.remove(bag)  # the bag is reproducible from the seed; keep the folder small
+    # Both bags are reproducible from the seed; keep the folders small.
+    os.remove(bag)
+    if os.path.exists(os.path.join(folder, "output.bag")):
+        os.remove(os.path.join(folder, "output.bag"))
     score_yaml = os.path.join(folder, "score.yaml")
     with open(os.path.join(folder, "score.md"), "wb") as out:
         subprocess.run(["rosrun", "asv_headless", "score_map", "--map",
@@ -64,6 +82,20 @@ def session(folder, scenario, seed, name, previous_map, scenes_so_far):
                        (["--map-config", OPTIONS["map_config"]] if OPTIONS["map_config"] else []),
                        check=True, stdout=out)
     score = yaml.safe_load(open(score_yaml))
+    poses = os.path.join(folder, "sweep_poses.csv")
+    if os.path.exists(poses):  # the pose graph ran: the poses the map was built at, checked too
+        poses_yaml = os.path.join(folder, "score_sweep_poses.yaml")
+        subprocess.run(["rosrun", "asv_headless", "score_map", "--map",
+                        os.path.join(folder, "map.pcd"), "--sessions", ",".join(scenes_so_far),
+                        "--registrations", poses, "--truth",
+                        os.path.join(folder, "trajectories", "ground_truth.tum"), "--yaml",
+                        poses_yaml] +
+                       (["--map-config", OPTIONS["map_config"]] if OPTIONS["map_config"] else []),
+                       check=True, stdout=subprocess.DEVNULL)
+        p = yaml.safe_load(open(poses_yaml))
+        score.update(poses_over_bound=p.get("registrations_over_bound", 0),
+                     poses_checked=p.get("registrations_checked", 0),
+                     pose_error_median_m=p.get("registration_error_median_m", 0.0))
     accepted, rejected = registrations(os.path.join(folder, "summary.md"))
     score.update(accepted=accepted, sweeps=accepted + rejected)
     return score
@@ -71,8 +103,11 @@ def session(folder, scenario, seed, name, previous_map, scenes_so_far):
 
 def single(results, scenario_dir, scenario, seed):
     folder = os.path.join(results, "%s_%d" % (scenario, seed))
-    row = session(folder, os.path.join(scenario_dir, scenario + ".yaml"), seed, "october", None,
-                  ["october"])
+    try:
+        row = session(folder, laser_on(os.path.join(scenario_dir, scenario + ".yaml"), results),
+                      seed, "october", None, ["october"])
+    except subprocess.CalledProcessError as e:  # one failed run is a row, not the end of the table
+        row = {"failed": "%s (see %s/log.txt)" % (os.path.basename(e.cmd[2]), folder)}
     return [("%s seed %d" % (scenario, seed), row)]
 
 
@@ -82,9 +117,14 @@ def chain(results, scenario_dir, seeds):
     for name, seed in zip(CHAIN, seeds):
         folder = os.path.join(results, tag, name)
         scenes.append(SCENES[name])
-        rows.append(("%s %s (seed %d)" % (tag, name, seed),
-                     session(folder, os.path.join(scenario_dir, "windy_waves.yaml"), seed, name,
-                             previous, list(scenes))))
+        try:
+            row = session(folder, os.path.join(scenario_dir, "windy_waves.yaml"), seed, name,
+                          previous, list(scenes))
+        except subprocess.CalledProcessError as e:  # the chain ends here, the table goes on
+            rows.append(("%s %s (seed %d)" % (tag, name, seed),
+                         {"failed": "%s (see %s/log.txt)" % (os.path.basename(e.cmd[2]), folder)}))
+            break
+        rows.append(("%s %s (seed %d)" % (tag, name, seed), row))
         previous = os.path.join(folder, "map.pcd")
     return rows
 
@@ -96,17 +136,22 @@ def pct(x):
 def table(rows):
     lines = ["| run | registrations accepted / sweeps | over 1 m off | error median / max [m] | "
              "SA [%] | DA [%] | static unknown [%] | changed unknown [%] | no surface [%] | "
-             "boathouse RMS [cm] | map offset [m] |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "boathouse RMS [cm] | map offset [m] | graph poses over 1 m off / median [m] |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, r in rows:
+        if "failed" in r:
+            lines.append("| %s | failed: %s |%s" % (name, r["failed"], " |" * 10))
+            continue
         offset = r.get("map_offset_m", [0, 0, 0])
-        lines.append("| %s | %d / %d | %d | %.2f / %.2f | %s | %s | %s | %s | %s | %.1f | (%.2f, %.2f, %.2f) |" % (
+        graph = ("%d of %d / %.2f" % (r["poses_over_bound"], r["poses_checked"], r["pose_error_median_m"])
+                 if "poses_checked" in r else "-")
+        lines.append("| %s | %d / %d | %d | %.2f / %.2f | %s | %s | %s | %s | %s | %.1f | (%.2f, %.2f, %.2f) | %s |" % (
             name, r["accepted"], r["sweeps"], r.get("registrations_over_bound", 0),
             r.get("registration_error_median_m", 0.0), r.get("registration_error_max_m", 0.0),
             pct(r["static_accuracy"]), pct(r["dynamic_accuracy"]), pct(r["static_unknown_share"]),
             pct(r["changed_unknown_share"]), pct(r["no_surface_share"]),
             100.0 * r["boathouse_rms_m"] if r["boathouse_rms_m"] == r["boathouse_rms_m"] else float("nan"),
-            offset[0], offset[1], offset[2]))
+            offset[0], offset[1], offset[2], graph))
     return "\n".join(lines) + "\n"
 
 

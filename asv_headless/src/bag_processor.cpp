@@ -113,6 +113,18 @@ asv_map_anchoring::AnchorRecord readMapAnchor(const std::string& path, const std
   return r;
 }
 
+/// The base_link positions [m] (map frame) the pose graph gave the session's sweeps, one per
+/// sweep: `t,x,y,z` (score_map reads it like registrations.csv).
+std::string sweepPosesCsv(const asv_map_maintenance::SessionOptimisation& r) {
+  std::ostringstream csv;
+  csv << "t,x,y,z\n" << std::setprecision(17);
+  for (std::size_t i = 0; i < r.stamps_s.size(); ++i) {
+    const Eigen::Vector3d p = r.corrected_poses[i].translation();
+    csv << r.stamps_s[i] << ',' << p.x() << ',' << p.y() << ',' << p.z() << '\n';
+  }
+  return csv.str();
+}
+
 /// The summary line of the session's pose graph (or why the online map was kept).
 std::string describeOptimisation(const asv_map_maintenance::SessionOptimisation& r) {
   std::ostringstream line;
@@ -659,8 +671,12 @@ ProcessSummary BagProcessor::run() {
   if (maintainer) {
     // The session's sweep poses optimised together and the map rebuilt at them (pose_graph).
     std::string pose_graph_line;
-    if (maintainer->params().pose_graph.enabled)
-      pose_graph_line = describeOptimisation(maintainer->optimiseSession());
+    if (maintainer->params().pose_graph.enabled) {
+      const mm::SessionOptimisation graph = maintainer->optimiseSession();
+      pose_graph_line = describeOptimisation(graph);
+      if (graph.optimised)
+        ae::writeFileAtomically(o.output_dir + "/sweep_poses.csv", sweepPosesCsv(graph));
+    }
     const mm::PointMap& map = maintainer->map();
     const auto static_idx = map.staticIndices();
     const auto dynamic_idx = map.dynamicIndices();
