@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace asv_estimation {
 
@@ -150,7 +151,11 @@ void IcFilter::predictTo(double stamp, const Vector3d& gyro, const Vector3d& spe
     // over the whole gap, so the attitude and velocity variances grow with the square of the
     // stale time s: sigma^2 (s(stamp)^2 - s(time)^2) per interval. Without it the filter
     // trusts a tilt integrated blind and needs minutes to correct it through the GPS.
-    auto stale = [this](double t) { return std::max(0.0, t - last_imu_.stamp - kImuStaleAfterS); };
+    // Stale from kImuStaleAfterIntervals of the IMU's own interval on (unknown: not yet).
+    const double stale_after_s = imu_nominal_interval_s_ > 0.0
+                                     ? kImuStaleAfterIntervals * imu_nominal_interval_s_
+                                     : std::numeric_limits<double>::infinity();
+    auto stale = [&](double t) { return std::max(0.0, t - last_imu_.stamp - stale_after_s); };
     const double growth = stale(stamp) * stale(stamp) - stale(time_) * stale(time_);
     if (growth > 0.0) {
       covariance_.diagonal().segment<3>(kTheta).array() +=
@@ -207,9 +212,23 @@ void IcFilter::processImu(const ImuSample& imu) {
   } else if (initialized_) {
     predictTo(imu.stamp, imu.angular_velocity_frd, imu.specific_force_frd);
   }
-  if (have_imu_) imu_interval_s_ = imu.stamp - last_imu_.stamp;
+  if (have_imu_) {
+    imu_interval_s_ = imu.stamp - last_imu_.stamp;
+    learnImuInterval(imu_interval_s_);
+  }
   last_imu_ = imu;
   have_imu_ = true;
+}
+
+void IcFilter::learnImuInterval(double interval_s) {
+  if (!(interval_s > 0.0)) return;
+  if (imu_nominal_interval_s_ <= 0.0 || interval_s < 0.5 * imu_nominal_interval_s_) {
+    // The first interval, or a much faster IMU than learnt (the first interval was a gap).
+    imu_nominal_interval_s_ = interval_s;
+  } else if (interval_s < kImuStaleAfterIntervals * imu_nominal_interval_s_) {
+    // Jitter is averaged; a gap must not teach the filter a slower IMU.
+    imu_nominal_interval_s_ += 0.05 * (interval_s - imu_nominal_interval_s_);
+  }
 }
 
 void IcFilter::processGps(const GpsSample& gps) {

@@ -13,6 +13,7 @@
 #include <functional>
 #include <map>
 #include <string>
+#include <utility>
 
 namespace asv_estimation {
 namespace {
@@ -328,6 +329,49 @@ TEST(AllFilters, CovarianceStaysSymmetricPositiveDefiniteOverTenMinutes) {
     EXPECT_GT(st->samples, 9900);
     // Still tracking at the end (no slow divergence): the same bounds as the 60 s runs.
     EXPECT_LT(st->position_rms, 0.5 * st->gps_rms);
+  }
+}
+
+// The held-input uncertainty of an IMU gap follows the IMU's own rate: at 10 Hz (a ship's AHRS)
+// the regular interval is no gap, while a real dropout at 100 Hz is one.
+TEST(IcFilter, ImuGapsAreJudgedAgainstTheImusOwnRate) {
+  const auto attitudeVarianceGrowth = [](double rate_hz, double gap_s) {
+    IcFilter filter{IcParams()};
+    // Biases known (their uncertainty would integrate into the attitude like a gap).
+    IcFilter::Covariance p0 = IcFilter::Covariance::Identity() * 1e-4;
+    p0.bottomRightCorner<6, 6>() *= 1e-8;
+    filter.initialize(0.0, IcNominalState(), p0);
+    ImuSample imu;
+    imu.specific_force_frd = Eigen::Vector3d(0.0, 0.0, -9.81);
+    const double dt = 1.0 / rate_hz;
+    double t = 0.0;
+    for (int k = 0; k <= static_cast<int>(std::lround(10.0 * rate_hz)); ++k) {  // 10 s
+      imu.stamp = t;
+      filter.processImu(imu);
+      t += dt;
+    }
+    const double before = filter.covariance()(IcFilter::kTheta, IcFilter::kTheta);
+    imu.stamp = t - dt + gap_s;
+    filter.processImu(imu);
+    return std::make_pair(before - 1e-4,
+                          filter.covariance()(IcFilter::kTheta, IcFilter::kTheta) - before);
+  };
+  const double white_10s = std::pow(IcParams().gyro_noise_density, 2) * 10.0;  // [rad^2]
+  for (const double rate_hz : {10.0, 100.0, 400.0}) {
+    const auto growth = attitudeVarianceGrowth(rate_hz, 1.0);
+    std::printf(
+        "[ic gaps] %.0f Hz: roll variance +%.3g rad^2 over 10 s (white noise %.3g), "
+        "+%.3g over a 1 s gap\n",
+        rate_hz, growth.first, white_10s, growth.second);
+    // Regular samples: the gyro's white noise only (the old fixed 0.05 s made it 2.5e-3 at 10 Hz).
+    EXPECT_LT(growth.first, 2.0 * white_10s + 1e-9) << rate_hz << " Hz";
+    // A 1 s dropout: the held input's uncertainty over (1 s - 2.5 intervals)^2.
+    const double stale_s = 1.0 - IcFilter::kImuStaleAfterIntervals / rate_hz;
+    EXPECT_NEAR(growth.second,
+                std::pow(IcFilter::kHeldGyroStdRadps * stale_s, 2) +
+                    std::pow(IcParams().gyro_noise_density, 2) * 1.0,
+                0.2 * std::pow(IcFilter::kHeldGyroStdRadps * stale_s, 2))
+        << rate_hz << " Hz";
   }
 }
 

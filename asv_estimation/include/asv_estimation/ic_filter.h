@@ -29,11 +29,12 @@ class IcFilter : public Estimator {
   using Covariance = Eigen::Matrix<double, kDim, kDim>;
   // Offsets of the error-state blocks.
   static constexpr int kP = 0, kTheta = 3, kV = 6, kBg = 9, kBa = 12;
-  // IMU gaps: after kImuStaleAfterS without a sample the held input is uncertain by these
-  // (rocking rate and acceleration of a boat in waves; see predictTo).
-  static constexpr double kImuStaleAfterS = 0.05;   // [s] 5 samples at 100 Hz
-  static constexpr double kHeldGyroStdRadps = 0.1;  // [rad/s]
-  static constexpr double kHeldAccelStdMps2 = 1.0;  // [m/s^2]
+  // IMU gaps: once no sample has come for kImuStaleAfterIntervals of the IMU's own measured
+  // interval (any rate, 10-400 Hz), the held input is uncertain by these (rocking rate and
+  // acceleration of a boat in waves; see predictTo).
+  static constexpr double kImuStaleAfterIntervals = 2.5;  // [-] one missed sample and a half
+  static constexpr double kHeldGyroStdRadps = 0.1;        // [rad/s]
+  static constexpr double kHeldAccelStdMps2 = 1.0;        // [m/s^2]
 
   explicit IcFilter(const IcParams& params);
 
@@ -91,6 +92,10 @@ class IcFilter : public Estimator {
   bool have_imu_ = false;
   ImuSample last_imu_;
   double imu_interval_s_ = 0.0;  // [s] between the last two IMU samples, 0 while unknown
+  /// [s] the IMU's nominal sample interval: a running mean of the intervals that are not gaps
+  /// (shorter than kImuStaleAfterIntervals of it), 0 while unknown.
+  double imu_nominal_interval_s_ = 0.0;
+  void learnImuInterval(double interval_s);
   // Pending initialization data.
   bool have_gps_ = false, have_compass_ = false;
   GpsSample init_gps_;
