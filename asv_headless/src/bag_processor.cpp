@@ -200,8 +200,29 @@ ProcessSummary BagProcessor::run() {
   require(kImuTopic, "every estimator predicts with the IMU");
   require(kGpsTopic, "every estimator needs GPS");
   require(kCompassTopic, "every estimator needs the compass heading");
-  for (const std::string& f : o.filters)
-    if (f != "ic") require(kThrustTopic, f + " needs thruster commands; or drop it from filters");
+  // Without thruster commands the model-based filters have no input: they are left out (said in
+  // the summary) and the pose source falls back to IC, rather than the bag being refused.
+  std::vector<std::string> filter_names = o.filters;
+  std::string pose_source_name = o.pose_source;
+  std::string thrust_note;
+  if (!topics.count(kThrustTopic)) {
+    std::vector<std::string> kept;
+    for (const std::string& f : filter_names)
+      if (f == "ic") kept.push_back(f);
+    if (kept.empty())
+      throw std::runtime_error(o.input_bag + " has no " + kThrustTopic + " messages, which " +
+                               "MB3D and MBCF need; add ic to filters to process it");
+    if (kept.size() < filter_names.size()) {
+      thrust_note = std::string("No ") + kThrustTopic +
+                    " in the bag: MB3D and MBCF need thruster commands and were left out";
+      if (pose_source_name != "ic")
+        thrust_note += "; IC is the pose source instead of " + pose_source_name;
+      thrust_note += ".";
+      pose_source_name = "ic";
+      std::cerr << "process_bag: " << thrust_note << "\n";
+    }
+    filter_names = kept;
+  }
   if (o.laser_enabled) {
     require(kScanTopic, "laser.enabled is true; set it false to process without the laser");
     require(kEncoderTopic, "laser.enabled is true; set it false to process without the laser");
@@ -230,7 +251,7 @@ ProcessSummary BagProcessor::run() {
   };
   std::vector<Filter> filters;
   Filter* pose_source = nullptr;
-  for (const std::string& name : o.filters) {
+  for (const std::string& name : filter_names) {
     const std::string given =
         name == "ic" ? o.ic_config : (name == "mb3d" ? o.mb3d_config : o.mbcf_config);
     Filter f;
@@ -252,7 +273,7 @@ ProcessSummary BagProcessor::run() {
     }
   }
   for (Filter& f : filters)
-    if (f.name == o.pose_source) pose_source = &f;
+    if (f.name == pose_source_name) pose_source = &f;
   if (filters.empty()) throw std::runtime_error("no filter selected (filters is empty)");
 
   // ---- Laser assembler and map, from their shipped configurations.
@@ -617,8 +638,9 @@ ProcessSummary BagProcessor::run() {
   std::ostringstream md;
   md << std::setprecision(4);
   md << "# Session " << o.output_dir.substr(o.output_dir.find_last_of('/') + 1) << "\n\n"
-     << "Input: `" << o.input_bag << "`, " << bag_duration << " s, " << messages
-     << " messages.\n\n## Estimators\n\n| filter | odometry messages | IMU/GPS/compass accepted | "
+     << "Input: `" << o.input_bag << "`, " << bag_duration << " s, " << messages << " messages.\n\n"
+     << (thrust_note.empty() ? std::string() : thrust_note + "\n\n")
+     << "## Estimators\n\n| filter | odometry messages | IMU/GPS/compass accepted | "
         "rejected (invalid / out of order / gate) |\n|---|---|---|---|\n";
   for (const Filter& f : filters) {
     using asv_estimation::Sensor;

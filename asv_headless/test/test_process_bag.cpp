@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <ros/package.h>
 #include <rosbag/bag.h>
+#include <rosbag/view.h>
 #include <sensor_msgs/Imu.h>
 
 #include <cmath>
@@ -234,6 +235,41 @@ TEST_F(ProcessBag, MapFeedbackTakesTheAnchorSidecarAndRefusesOneOfAnotherFrame) 
   EXPECT_NE(summary.find("anchor from `" + sidecar + "`: (0.2, -0.1, 0) m, std (0.5, 0.5, 0.5) m"),
             std::string::npos)
       << summary;
+}
+
+// Another boat's bag without thruster commands is processed, not refused: MB3D and MBCF (which
+// need them) are left out, said in the summary, and IC assembles the laser and primes the map.
+TEST_F(ProcessBag, ABagWithoutThrusterCommandsRunsIcAndSaysSo) {
+  const std::string bag_path = kWork + "/no_thrust.bag";
+  {
+    rosbag::Bag in(kWork + "/mission.bag", rosbag::bagmode::Read);
+    rosbag::Bag out(bag_path, rosbag::bagmode::Write);
+    std::size_t dropped = 0;
+    for (const rosbag::MessageInstance& m : rosbag::View(in)) {
+      if (m.getTopic() == "/thrusters/command") {
+        ++dropped;
+        continue;
+      }
+      out.write(m.getTopic(), m.getTime(), m, m.getConnectionHeader());
+    }
+    ASSERT_GT(dropped, 100u);
+  }
+  const std::string dir = kWork + "/no_thrust";
+  ASSERT_EQ(run(std::string(PROCESS_BAG_EXECUTABLE) + " --quiet --config " + config() +
+                " --input " + bag_path + " --output " + dir + " > " + dir + ".txt 2>&1"),
+            0)
+      << readFile(dir + ".txt");
+  const std::string summary = readFile(dir + "/summary.md");
+  EXPECT_NE(summary.find("MB3D and MBCF need thruster commands and were left out"),
+            std::string::npos)
+      << summary;
+  EXPECT_NE(summary.find("IC is the pose source"), std::string::npos) << summary;
+  EXPECT_TRUE(std::ifstream(dir + "/trajectories/ic.tum").good());
+  EXPECT_FALSE(std::ifstream(dir + "/trajectories/mbcf.tum").good());
+  auto m = readMetrics(dir + "/metrics.csv");
+  ASSERT_GT(m["e_pos"]["ic"].size(), 1000u);
+  EXPECT_LE(median(m["e_pos"]["ic"]), 1.05 * median(m["e_pos"]["gps"]));
+  EXPECT_NE(summary.find("## Map"), std::string::npos) << "the laser and map ran on IC's poses";
 }
 
 TEST(ProcessBagInput, RefusesABagWithoutGpsNamingTheTopic) {
