@@ -6,7 +6,7 @@ find_package(yaml-cpp REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES asv_config
+  LIBRARIES asv_config asv_files
   CFG_EXTRAS asv_compile_options.cmake asv_nodelet_plugins.cmake asv_workspace_programs.cmake
 )
 catkin_add_env_hooks(50.ament_prefix_path SHELLS sh DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/env-hooks)
@@ -18,7 +18,11 @@ target_include_directories(asv_config PUBLIC include)
 target_include_directories(asv_config SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIR})
 target_link_libraries(asv_config ${YAML_CPP_LIBRARIES})
 
-install(TARGETS asv_config
+# The one atomic file writer of the stack (POSIX only).
+add_library(asv_files src/atomic_file.cpp)
+target_include_directories(asv_files PUBLIC include)
+
+install(TARGETS asv_config asv_files
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
@@ -29,4 +33,7 @@ if(CATKIN_ENABLE_TESTING)
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/test)
   target_link_libraries(test_strict_config asv_config ${GTEST_MAIN_LIBRARIES})
   asv_sanitized_gtest(test_strict_config)
+  catkin_add_gtest(test_atomic_file test/test_atomic_file.cpp)
+  target_link_libraries(test_atomic_file asv_files ${GTEST_MAIN_LIBRARIES})
+  asv_sanitized_gtest(test_atomic_file)
 endif()

@@ -19,6 +19,7 @@ include_directories(SYSTEM ${EIGEN3_INCLUDE_DIR})
 
 add_library(${PROJECT_NAME} src/file_io.cpp src/metrics.cpp src/report.cpp src/statistics.cpp
   src/trajectory.cpp)
+target_link_libraries(${PROJECT_NAME} ${asv_common_LIBRARIES})
 
 # ROS side: message conversions and the bag reader. The core above holds every metric.
 add_library(${PROJECT_NAME}_ros src/ros/conversions.cpp)

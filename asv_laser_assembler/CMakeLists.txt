@@ -26,7 +26,7 @@ add_library(${PROJECT_NAME}_core
   src/laser_assembler.cpp
   src/pole_analysis.cpp
   src/time_buffers.cpp)
-target_link_libraries(${PROJECT_NAME}_core asv_config)
+target_link_libraries(${PROJECT_NAME}_core ${asv_common_LIBRARIES})
 
 # ROS glue shared by the nodelet, the node and the bag tools (messages <-> core types, bag input).
 add_library(${PROJECT_NAME}_ros

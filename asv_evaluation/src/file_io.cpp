@@ -1,5 +1,7 @@
 #include "asv_evaluation/file_io.h"
 
+#include <asv_common/atomic_file.h>
+
 #include <unistd.h>
 
 #include <cstdio>
@@ -11,18 +13,7 @@
 namespace asv_evaluation {
 
 void writeFileAtomically(const std::string& path, const std::string& content) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(path + ": cannot open for writing");
-    out << content;
-    out.flush();
-    if (!out) throw std::runtime_error(path + ": write failed");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": cannot rename temporary file into place");
-  }
+  asv_common::writeFileAtomically(path, content);  // throws AtomicWriteError (a runtime_error)
 }
 
 std::string toTum(const Trajectory& trajectory) {

@@ -1,5 +1,7 @@
 #include "asv_laser_assembler/file_io.h"
 
+#include <asv_common/atomic_file.h>
+
 #include <unistd.h>
 
 #include <cmath>
@@ -11,21 +13,10 @@
 namespace asv_laser_assembler {
 
 void writeFileAtomically(const std::string& path, const std::string& contents) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw FileError("cannot open " + tmp + " for writing");
-    out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
-    out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw FileError("write failed: " + tmp);
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string reason = std::strerror(errno);
-    std::remove(tmp.c_str());
-    throw FileError("cannot rename " + tmp + " to " + path + ": " + reason);
+  try {
+    asv_common::writeFileAtomically(path, contents);
+  } catch (const asv_common::AtomicWriteError& e) {
+    throw FileError(e.what());
   }
 }
 

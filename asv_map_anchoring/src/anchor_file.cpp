@@ -1,5 +1,7 @@
 #include "asv_map_anchoring/anchor_file.h"
 
+#include <asv_common/atomic_file.h>
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -111,30 +113,10 @@ std::string toAnchorYaml(const AnchorRecord& r) {
 }
 
 void writeFileAtomically(const std::string& path, const std::string& content) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0)
-    throw AnchorFileError(path +
-                          ": cannot open temporary file for writing: " + std::strerror(errno));
-  std::size_t written = 0;
-  while (written < content.size()) {
-    const ssize_t n = ::write(fd, content.data() + written, content.size() - written);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      ::close(fd);
-      std::remove(tmp.c_str());
-      throw AnchorFileError(path + ": write failed: " + std::strerror(errno));
-    }
-    written += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    std::remove(tmp.c_str());
-    throw AnchorFileError(path + ": cannot flush the temporary file to disk");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw AnchorFileError(path +
-                          ": cannot rename the temporary file into place: " + std::strerror(errno));
+  try {
+    asv_common::writeFileAtomically(path, content);
+  } catch (const asv_common::AtomicWriteError& e) {
+    throw AnchorFileError(e.what());
   }
 }
 

@@ -1,5 +1,7 @@
 #include "asv_map_maintenance/map_io.h"
 
+#include <asv_common/atomic_file.h>
+
 #include <dirent.h>
 #include <fcntl.h>
 #include <signal.h>
@@ -24,49 +26,10 @@ const char* const kFields =
 constexpr std::size_t kRowBytes = 7 * 4 + 4 + 2 * 8;
 const char* const kChecksumKey = "# checksum_fnv1a64 ";
 
-std::string directoryOf(const std::string& path) {
-  const auto slash = path.find_last_of('/');
-  if (slash == std::string::npos) return ".";
-  if (slash == 0) return "/";
-  return path.substr(0, slash);
-}
-
 std::string hex64(std::uint64_t v) {
   char buf[17];
   std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(v));
   return buf;
-}
-
-std::string baseNameOf(const std::string& path) {
-  const auto slash = path.find_last_of('/');
-  return slash == std::string::npos ? path : path.substr(slash + 1);
-}
-
-// Temporary files are named "<name>.tmp.<pid>.<random>". A writer killed mid-save (power cut,
-// SIGKILL) leaves its temporary behind; it never affects a later save (mkstemp picks a fresh
-// name) but would pile up, so each save removes those of <name> whose writer no longer exists.
-// A live writer's file (another process saving the same path right now) is never touched.
-void removeTemporariesOfDeadWriters(const std::string& path) {
-  const std::string prefix = baseNameOf(path) + ".tmp.";
-  const std::string dir = directoryOf(path);
-  DIR* d = ::opendir(dir.c_str());
-  if (!d) return;  // the save itself reports an unusable folder
-  std::vector<std::string> stale;
-  while (const dirent* e = ::readdir(d)) {
-    const std::string name = e->d_name;
-    if (name.compare(0, prefix.size(), prefix) != 0) continue;
-    const std::string rest = name.substr(prefix.size());
-    const auto dot = rest.find('.');
-    if (dot == 0 || dot == std::string::npos) continue;
-    if (rest.find_first_not_of("0123456789") != dot || dot > 9) continue;
-    const long pid = std::stol(rest.substr(0, dot));
-    if (pid > 0 && pid != static_cast<long>(::getpid()) &&
-        ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
-      stale.push_back(dir + "/" + name);
-    }
-  }
-  ::closedir(d);
-  for (const std::string& f : stale) ::unlink(f.c_str());
 }
 
 template <typename T>
@@ -93,43 +56,10 @@ std::uint64_t fnv1a64(const char* data, std::size_t size, std::uint64_t seed) {
 }
 
 void writeFileAtomically(const std::string& path, const std::string& text) {
-  removeTemporariesOfDeadWriters(path);
-  std::string tmpl = path + ".tmp." + std::to_string(::getpid()) + ".XXXXXX";
-  std::vector<char> name(tmpl.begin(), tmpl.end());
-  name.push_back('\0');
-  const int fd = mkstemp(name.data());
-  if (fd < 0) {
-    throw MapIoError("cannot create a temporary file next to " + path + ": " +
-                     std::strerror(errno));
-  }
-  const std::string tmp(name.data());
-  std::size_t written = 0;
-  while (written < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const std::string err = std::strerror(errno);
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      throw MapIoError("cannot write " + tmp + ": " + err);
-    }
-    written += static_cast<std::size_t>(n);
-  }
-  if (::fchmod(fd, 0644) != 0 || ::fsync(fd) != 0 || ::close(fd) != 0) {
-    const std::string err = std::strerror(errno);
-    ::unlink(tmp.c_str());
-    throw MapIoError("cannot flush " + tmp + ": " + err);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string err = std::strerror(errno);
-    ::unlink(tmp.c_str());
-    throw MapIoError("cannot rename " + tmp + " to " + path + ": " + err);
-  }
-  // The rename itself must reach the disk, or a power cut could leave the old name.
-  const int dir_fd = ::open(directoryOf(path).c_str(), O_RDONLY | O_DIRECTORY);
-  if (dir_fd >= 0) {
-    ::fsync(dir_fd);
-    ::close(dir_fd);
+  try {
+    asv_common::writeFileAtomically(path, text);
+  } catch (const asv_common::AtomicWriteError& e) {
+    throw MapIoError(e.what());
   }
 }
 

@@ -1,5 +1,6 @@
 #include "asv_model_identification/model_yaml.h"
 
+#include <asv_common/atomic_file.h>
 #include <asv_common/strict_config.h>
 
 #include <cerrno>
@@ -136,33 +137,7 @@ std::string readFile(const std::string& path) {
 }
 
 void writeFileAtomically(const std::string& path, const std::string& contents) {
-  std::vector<char> tmp(path.begin(), path.end());
-  const std::string suffix = ".tmp.XXXXXX";
-  tmp.insert(tmp.end(), suffix.begin(), suffix.end());
-  tmp.push_back('\0');
-  const int fd = mkstemp(tmp.data());
-  if (fd < 0)
-    throw std::runtime_error("cannot create a temporary file next to " + path + ": " +
-                             std::strerror(errno));
-  bool ok = ::fchmod(fd, 0644) == 0;  // mkstemp makes 0600; a config file is world-readable
-  const char* data = contents.data();
-  std::size_t left = contents.size();
-  while (left > 0 && ok) {
-    const ssize_t n = ::write(fd, data, left);
-    if (n <= 0) {
-      ok = false;
-    } else {
-      data += n;
-      left -= static_cast<std::size_t>(n);
-    }
-  }
-  ok = ok && ::fsync(fd) == 0;
-  ok = (::close(fd) == 0) && ok;
-  if (!ok || std::rename(tmp.data(), path.c_str()) != 0) {
-    const std::string reason = std::strerror(errno);
-    std::remove(tmp.data());
-    throw std::runtime_error("cannot write " + path + ": " + reason);
-  }
+  asv_common::writeFileAtomically(path, contents);  // throws AtomicWriteError (a runtime_error)
 }
 
 }  // namespace asv_model_identification
