@@ -221,7 +221,12 @@ bool Estimator::addMapFix(const MapFixSample& fix) {
 }
 
 bool Estimator::addImu(const ImuSample& imu) {
-  const bool valid = imu.angular_velocity_frd.allFinite() && imu.specific_force_frd.allFinite() &&
+  // An accelerometer on a floating boat always measures about g: three exact zeros are a driver
+  // that leaves the field unset (an orientation-only AHRS), not a measurement, and would tilt
+  // every filter's attitude to nowhere.
+  const bool unset_acceleration = (imu.specific_force_frd.array() == 0.0).all();
+  const bool valid = !unset_acceleration && imu.angular_velocity_frd.allFinite() &&
+                     imu.specific_force_frd.allFinite() &&
                      imu.specific_force_frd.norm() <= frontend_.max_specific_force_mps2 &&
                      imu.angular_velocity_frd.norm() <= frontend_.max_angular_rate_radps;
   if (!admit(Sensor::kImu, imu.stamp, valid)) return false;

@@ -46,7 +46,10 @@ TEST_F(IcFixture, RejectsNanAbsurdAndBadCovarianceAsInvalid) {
   imu.specific_force_frd = Eigen::Vector3d(0.0, 0.0, -9.81);
   imu.angular_velocity_frd = Eigen::Vector3d(0.0, std::numeric_limits<double>::infinity(), 0.0);
   EXPECT_FALSE(filter->addImu(imu));
-  EXPECT_EQ(c(Sensor::kImu).rejected_invalid, before_imu.rejected_invalid + 3);
+  imu.angular_velocity_frd = Eigen::Vector3d(0.0, 0.01, 0.0);
+  imu.specific_force_frd = Eigen::Vector3d::Zero();  // an AHRS that leaves the field unset
+  EXPECT_FALSE(filter->addImu(imu));
+  EXPECT_EQ(c(Sensor::kImu).rejected_invalid, before_imu.rejected_invalid + 4);
 
   GpsSample gps = sc.events.back().gps;
   gps.stamp = 3.5;
