@@ -24,7 +24,14 @@ add_library(${PROJECT_NAME}
   src/options.cpp
   src/recording.cpp
 )
-target_link_libraries(${PROJECT_NAME} ${CERES_LIBRARIES} ${asv_estimation_LIBRARIES}
+# The identifier needs only the estimators' ROS-free core (in one workspace its target; installed,
+# the exported libraries).
+if(TARGET asv_estimation_core)
+  set(_asv_estimation_core asv_estimation_core)
+else()
+  set(_asv_estimation_core ${asv_estimation_LIBRARIES})
+endif()
+target_link_libraries(${PROJECT_NAME} ${CERES_LIBRARIES} ${_asv_estimation_core}
   ${asv_common_LIBRARIES})
 
 # ROS side: bag reader and the identify_model command.

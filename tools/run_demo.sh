@@ -17,6 +17,7 @@ declare -A seed=([october]=1 [april]=2 [october2014]=3)
 declare -A scene=([october]=october [april]=april [october2014]=october)
 previous_map=()
 previous_anchor=()
+scenes_seen=()
 for session in "${sessions[@]}"; do
   out="$results/$session"
   mkdir -p "$out/figures"
@@ -30,6 +31,11 @@ for session in "${sessions[@]}"; do
   rosrun asv_evaluation plot_evaluation.py "$out"
   rosrun asv_headless plot_map.py "$out/map.pcd" "$out/figures/map_top_view.png" \
     --trajectory "$out/trajectories/mbcf.tum"
+  # The map against the scene truth of every session it has seen (SA, DA, unknown, per object).
+  scenes_seen+=("${scene[$session]}")
+  rosrun asv_headless score_map --map "$out/map.pcd" --sessions "$(IFS=,; echo "${scenes_seen[*]}")" \
+    --registrations "$out/registrations.csv" --truth "$out/trajectories/ground_truth.tum" \
+    --yaml "$out/map_score.yaml" > "$out/map_score.md"
   previous_map=(--previous-map "$out/map.pcd")
   # Beyond the paper: the GPS offsets and the map's anchor from this session's registrations.
   echo "demo: anchoring the map with the $session session"
@@ -91,6 +97,10 @@ tmp="$(mktemp "$results/.summary.XXXXXX")"
   for session in "${sessions[@]}"; do
     echo
     sed 's/^## /### /; s/^# Session/## Session/' "$results/$session/summary.md"
+    echo
+    echo "### The map against the scene truth (\`score_map\`)"
+    echo
+    cat "$results/$session/map_score.md"
     echo
     echo "### Anchoring (asv_map_anchoring): median position error against the truth"
     echo
