@@ -54,6 +54,26 @@ def laser_on(scenario, results):
     return path
 
 
+def score_map(folder, scenes, positions_csv, yaml_name, out):
+    """score_map of the folder's map against the scenes, positions_csv (registrations.csv or
+    sweep_poses.csv) checked against its truth; returns the YAML figures."""
+    yaml_path = os.path.join(folder, yaml_name)
+    subprocess.run(["rosrun", "asv_headless", "score_map", "--map",
+                    os.path.join(folder, "map.pcd"), "--sessions", ",".join(scenes),
+                    "--registrations", os.path.join(folder, positions_csv),
+                    "--truth", os.path.join(folder, "trajectories", "ground_truth.tum"),
+                    "--yaml", yaml_path] +
+                   (["--map-config", OPTIONS["map_config"]] if OPTIONS["map_config"] else []),
+                   check=True, stdout=out)
+    with open(yaml_path) as f:
+        return yaml.safe_load(f)
+
+
+def failed(error, folder):
+    """The row of a run whose command failed."""
+    return {"failed": "%s (see %s/log.txt)" % (os.path.basename(error.cmd[2]), folder)}
+
+
 def session(folder, scenario, seed, name, previous_map, scenes_so_far):
     """Simulates, processes and scores one session; returns its row."""
     os.makedirs(folder, exist_ok=True)
@@ -72,27 +92,12 @@ def session(folder, scenario, seed, name, previous_map, scenes_so_far):
     os.remove(bag)
     if os.path.exists(os.path.join(folder, "output.bag")):
         os.remove(os.path.join(folder, "output.bag"))
-    score_yaml = os.path.join(folder, "score.yaml")
     with open(os.path.join(folder, "score.md"), "wb") as out:
-        subprocess.run(["rosrun", "asv_headless", "score_map", "--map",
-                        os.path.join(folder, "map.pcd"), "--sessions", ",".join(scenes_so_far),
-                        "--registrations", os.path.join(folder, "registrations.csv"),
-                        "--truth", os.path.join(folder, "trajectories", "ground_truth.tum"),
-                        "--yaml", score_yaml] +
-                       (["--map-config", OPTIONS["map_config"]] if OPTIONS["map_config"] else []),
-                       check=True, stdout=out)
-    score = yaml.safe_load(open(score_yaml))
-    poses = os.path.join(folder, "sweep_poses.csv")
-    if os.path.exists(poses):  # the pose graph ran: the poses the map was built at, checked too
-        poses_yaml = os.path.join(folder, "score_sweep_poses.yaml")
-        subprocess.run(["rosrun", "asv_headless", "score_map", "--map",
-                        os.path.join(folder, "map.pcd"), "--sessions", ",".join(scenes_so_far),
-                        "--registrations", poses, "--truth",
-                        os.path.join(folder, "trajectories", "ground_truth.tum"), "--yaml",
-                        poses_yaml] +
-                       (["--map-config", OPTIONS["map_config"]] if OPTIONS["map_config"] else []),
-                       check=True, stdout=subprocess.DEVNULL)
-        p = yaml.safe_load(open(poses_yaml))
+        score = score_map(folder, scenes_so_far, "registrations.csv", "score.yaml", out)
+    if os.path.exists(os.path.join(folder, "sweep_poses.csv")):
+        # The pose graph ran: the poses the map was built at, checked too.
+        p = score_map(folder, scenes_so_far, "sweep_poses.csv", "score_sweep_poses.yaml",
+                      subprocess.DEVNULL)
         score.update(poses_over_bound=p.get("registrations_over_bound", 0),
                      poses_checked=p.get("registrations_checked", 0),
                      pose_error_median_m=p.get("registration_error_median_m", 0.0))
@@ -107,7 +112,7 @@ def single(results, scenario_dir, scenario, seed):
         row = session(folder, laser_on(os.path.join(scenario_dir, scenario + ".yaml"), results),
                       seed, "october", None, ["october"])
     except subprocess.CalledProcessError as e:  # one failed run is a row, not the end of the table
-        row = {"failed": "%s (see %s/log.txt)" % (os.path.basename(e.cmd[2]), folder)}
+        row = failed(e, folder)
     return [("%s seed %d" % (scenario, seed), row)]
 
 
@@ -121,8 +126,7 @@ def chain(results, scenario_dir, seeds):
             row = session(folder, os.path.join(scenario_dir, "windy_waves.yaml"), seed, name,
                           previous, list(scenes))
         except subprocess.CalledProcessError as e:  # the chain ends here, the table goes on
-            rows.append(("%s %s (seed %d)" % (tag, name, seed),
-                         {"failed": "%s (see %s/log.txt)" % (os.path.basename(e.cmd[2]), folder)}))
+            rows.append(("%s %s (seed %d)" % (tag, name, seed), failed(e, folder)))
             break
         rows.append(("%s %s (seed %d)" % (tag, name, seed), row))
         previous = os.path.join(folder, "map.pcd")

@@ -145,18 +145,8 @@ bool MapMaintainer::relocalize(const std::vector<Eigen::Vector3f>& points,
 }
 
 SweepOutcome MapMaintainer::processSweep(Sweep sweep, const Eigen::Isometry3d& prior_pose) {
-  const bool hold = mode_ == Mode::kMapping && params_.pose_graph.enabled;
-  const std::size_t held_before = held_.size();
-  if (hold) holdSweep(sweep, prior_pose);
   SweepOutcome out = processSweepOnline(std::move(sweep), prior_pose);
-  if (hold && held_.size() > held_before) {
-    if (!out.processed) {
-      held_.pop_back();
-      if (held_.empty()) window_start_map_.reset();
-    } else {
-      finishHeld(out, prior_pose);
-    }
-  }
+  if (holdingSweeps() && out.processed) finishHeld(out, prior_pose);
   return out;
 }
 
@@ -184,6 +174,7 @@ SweepOutcome MapMaintainer::processSweepOnline(Sweep sweep, const Eigen::Isometr
   if (sweep.points.empty()) return refuse("sweep has no valid point");
   last_stamp_s_ = sweep.stamp_s;
   out.processed = true;
+  if (holdingSweeps()) holdSweep(sweep, prior_pose);  // sanitised, before the map changes
 
   if (mode_ == Mode::kMapping && !session_counted_) {
     ++map_->metadata().sessions_seen;
@@ -281,16 +272,9 @@ void MapMaintainer::insertSweep(Sweep* sweep, SweepOutcome* out) {
 }
 
 void MapMaintainer::holdSweep(const Sweep& sweep, const Eigen::Isometry3d& prior_pose) {
-  if (!prior_pose.matrix().allFinite()) return;  // refused by the online step anyway
+  if (held_.empty() && !map_->empty()) window_start_map_.reset(new PointMap(*map_));
   HeldSweep held;
   held.sweep = sweep;
-  try {
-    sanitizeSweep(&held.sweep, params_.reading_filters.min_range_m,
-                  params_.reading_filters.max_range_m);
-  } catch (const std::invalid_argument&) {
-    return;  // refused by the online step with the reason
-  }
-  if (held_.empty() && !map_->empty()) window_start_map_.reset(new PointMap(*map_));
   held.prior_pose = prior_pose;
   held_.push_back(std::move(held));
 }
@@ -425,10 +409,9 @@ SessionOptimisation MapMaintainer::optimiseSession() {
     report.stamps_s.push_back(nodes[i].stamp_s);
     report.corrected_poses.push_back(T * held_[i].prior_pose);
   }
-  std::vector<double> sorted = changes;
-  std::sort(sorted.begin(), sorted.end());
-  report.median_change_m = sorted[sorted.size() / 2];
-  report.max_change_m = sorted.back();
+  std::sort(changes.begin(), changes.end());
+  report.median_change_m = changes[changes.size() / 2];
+  report.max_change_m = changes.back();
   rebuildFromHeld(solution, nodes);
   held_.clear();
   window_start_map_.reset();

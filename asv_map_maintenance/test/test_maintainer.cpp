@@ -31,6 +31,18 @@ Sweep assembledSweep(const Eigen::Isometry3d& truth, const Eigen::Isometry3d& pr
   asv_map_maintenance::transformSweep(prior * truth.inverse(), &s);
   return s;
 }
+// An earlier session's map: three sweeps at the truth along the harbour, saved to `path`.
+::testing::AssertionResult saveEarlierSessionMap(const MapMaintenanceParams& p,
+                                                 const std::string& path) {
+  MapMaintainer first(p);
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Isometry3d truth = pose(0.05 * k, {1.0 * k, 0.5 * k, 0});
+    const SweepOutcome out = first.processSweep(assembledSweep(truth, truth, 1.0 + k, k), truth);
+    if (!out.processed) return ::testing::AssertionFailure() << "sweep " << k << ": " << out.error;
+  }
+  first.saveMap(path);
+  return ::testing::AssertionSuccess();
+}
 }  // namespace
 
 TEST(MapMaintainer, CorrectsAWrongPriorToTheTruth) {
@@ -229,14 +241,7 @@ TEST(MapMaintainer, RaysWithoutReturnAreSanitisedAndCheckedForSize) {
 TEST(MapMaintainer, RelocalizesASessionWhosePriorIsMetresOff) {
   MapMaintenanceParams p;
   const std::string path = ::testing::TempDir() + "asv_relocalization_map.pcd";
-  {
-    MapMaintainer first(p);
-    for (int k = 0; k < 3; ++k) {
-      const Eigen::Isometry3d truth = pose(0.05 * k, {1.0 * k, 0.5 * k, 0});
-      ASSERT_TRUE(first.processSweep(assembledSweep(truth, truth, 1.0 + k, k), truth).processed);
-    }
-    first.saveMap(path);
-  }
+  ASSERT_TRUE(saveEarlierSessionMap(p, path));
   const Eigen::Vector3d offset(3.7, -2.2, 0.1);  // [m] this session's GPS offset against the map
   for (const bool enabled : {true, false}) {
     MapMaintenanceParams q = p;
@@ -379,14 +384,7 @@ TEST(MapMaintainer, PointsNotReobservedAreUnknownNeverChange) {
 TEST(MapMaintainer, PoseGraphRebuildsTheSessionAtOptimisedPoses) {
   MapMaintenanceParams p;
   const std::string path = ::testing::TempDir() + "asv_pose_graph_map.pcd";
-  {
-    MapMaintainer first(p);
-    for (int k = 0; k < 3; ++k) {
-      const Eigen::Isometry3d truth = pose(0.05 * k, {1.0 * k, 0.5 * k, 0});
-      ASSERT_TRUE(first.processSweep(assembledSweep(truth, truth, 1.0 + k, k), truth).processed);
-    }
-    first.saveMap(path);
-  }
+  ASSERT_TRUE(saveEarlierSessionMap(p, path));
   MapMaintenanceParams q = p;
   q.pose_graph.enabled = true;
   MapMaintainer mm(q);

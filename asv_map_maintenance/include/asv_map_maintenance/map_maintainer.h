@@ -132,6 +132,8 @@ class MapMaintainer {
   /// The map before the held sweeps (null: they started an empty map).
   std::unique_ptr<PointMap> window_start_map_;
   SweepOutcome processSweepOnline(Sweep sweep, const Eigen::Isometry3d& prior_pose);
+  bool holdingSweeps() const { return mode_ == Mode::kMapping && params_.pose_graph.enabled; }
+  /// Keeps a copy of a sweep the online step has sanitised and accepted for processing.
   void holdSweep(const Sweep& sweep, const Eigen::Isometry3d& prior_pose);
   void finishHeld(const SweepOutcome& out, const Eigen::Isometry3d& prior_pose);
   std::vector<GraphRegistration> graphRegistrations(const std::vector<GraphNode>& nodes,
