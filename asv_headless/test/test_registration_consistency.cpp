@@ -5,7 +5,7 @@
 //   - estimator only: the sweeps of output.bag merged as assembled, at the estimator's poses,
 //     with the same density rule (PointMap::addPoints), i.e. registration disabled.
 // Truth: the simulator's ShoreScene (the boathouse box) and /ground_truth/odometry.
-//   - boathouse walls: plane-fit RMS of the registered map at least 3x below the estimator map's;
+//   - boathouse walls: plane-fit RMS of the registered map at least 2x below the estimator map's;
 //   - relative pose error over 10 s windows (Eq. 6 style: error of the displacement between two
 //     sweeps 10 s apart against the truth's) of the registered poses (/icp_odom) below the
 //     estimator's at the same stamps.
@@ -290,7 +290,10 @@ TEST_F(RegistrationConsistency, RegisteredMapWallsTighterAndRelativePoseErrorLow
   const double wall_rms_estimator = std::sqrt(sq_estimator / n_estimator);
   std::printf("boathouse walls: RMS registered %.3f m, estimator only %.3f m (%.1fx)\n",
               wall_rms_registered, wall_rms_estimator, wall_rms_estimator / wall_rms_registered);
-  EXPECT_LE(3.0 * wall_rms_registered, wall_rms_estimator);
+  // 2.1-2.2x since partly constrained sweeps are accepted (prior kept along their free
+  // directions) and enter the map: thicker walls on this one pass (3.5x before), but on the
+  // seeds table far fewer registrations off and a thinner boathouse (docs/results.md).
+  EXPECT_LE(2.0 * wall_rms_registered, wall_rms_estimator);
 
   // ---- Relative pose error over 10 s windows, registered vs estimator at the same stamps.
   std::vector<double> rpe_registered, rpe_estimator;

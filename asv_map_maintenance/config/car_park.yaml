@@ -28,9 +28,11 @@ icp:
     max_iterations: 100         # [-]
     min_translation_increment_m: 0.0001  # [m]
     min_rotation_increment_rad: 0.00001  # [rad]
+    min_increment_sigma_fraction: 0.1    # [-] or, in the fine stage, when every step is below this fraction of
+                                         #     the sweep's error along it (residual RMS / sqrt(eigenvalue)): a
+                                         #     trimmed pair set flipping between two solutions ends; default 0.1
     max_translation_correction_m: 2.0    # [m]
     max_rotation_correction_rad: 0.5     # [rad]
-    prior_rotation_sigma_rad: 0.5        # [rad] from the identity, 14.5 deg apart: no attitude prior
   acceptance:                   # this package's rejection of bad registrations
     overlap_distance_m: 0.3     # [m] a reading point overlaps the map within this; default 0.3
     min_overlap_ratio: 0.3      # [-] minimum overlapping fraction of the reading; default 0.3
@@ -43,8 +45,12 @@ icp:
                                    #     (20 neighbours at the map's 0.1 m spacing: ~0.35 m) by sigma/this,
                                    #     giving in-plane eigenvalues of (sigma/this)^2 with no geometry
                                    #     behind them (0.05 m of sweep distortion: 0.02); default 0.35
-    max_unconstrained_directions: 1  # [-] directions below min_hessian_eigenvalue get no update
-                                     #     (prior kept); more of them is a rejection; default 1
+    max_unconstrained_directions: 5  # [-] directions below the floor keep the prior (no update, the prior's
+                                     #     covariance); more of them is a rejection, as is none constrained (6);
+                                     #     the bank alone leaves 2-3, one plane 3; default 5
+    prior_gate_z: 3.09          # [-] a solution farther from the prior than the chi-square bound at this normal
+                                #     quantile (3.09: p = 0.999) over its constrained directions is refused as
+                                #     inconsistent (an alias, a false lock); default 3.09
     min_correspondences: 50     # [-] fewer kept pairs is a rejection; default 50
 
 dynamic:                        # Pomerleau et al. ICRA 2014 (ethzasl DynamicMapper)
@@ -80,15 +86,18 @@ relocalization:                 # the first registrations of a session against a
   grid_step_m: 1.5              # [m] between tried shifts, below icp.matcher.max_correspondence_distance_m; default 1.5
   min_overlap_margin: 0.1       # [-] the best solution's overlap ratio must beat every distinct accepted one's by this, a rejected one's by a quarter of it (else ambiguous); default 0.1
   distinct_solution_m: 0.5      # [m] solutions further apart than this are distinct; default 0.5
+  max_unconstrained_directions: 1  # [-] while relocalising (the prior as loose as pose_source's absolute error) a place counts only if its registration leaves at most this many directions free (a partly constrained fit could be any place along them); default 1
   retry_period_s: 10.0          # [s] sweep time between two searches while unlocalised; default 10
   lost_after_s: 60.0            # [s] no registration for this long: the correction is stale, search again (0 = only at a session's start); default 60
 
+pose_source:                    # error model of the poses the sweeps were assembled with (TF map -> base_link): the prior of every registration, the pose graph's factors
+  translation_sigma_m: 2.0      # [m] absolute error against the map (GPS, and another session's GPS offsets); default 2
+  rotation_sigma_rad: 0.5       # [rad] the pair is 14.5 deg apart from the identity: no attitude prior; default 0.05
+  walk_translation_m_per_sqrt_s: 0.1 # [m/sqrt(s)] how fast that error drifts: the prior since the last registration grows by this, up to the absolute sigma (the shipped estimators: 0.2-0.3 m over 5 s, 0.4-0.6 m over 20 s, 0.75-0.85 m over 60 s per axis); default 0.1
+  walk_rotation_rad_per_sqrt_s: 0.002 # [rad/sqrt(s)]; default 0.002
+
 pose_graph:                     # the session's sweep poses optimised together, the map rebuilt at them
   enabled: false                # at the end of a session (process_bag; the node's save_map) and every max_sweeps; default false (not yet shown to improve the seeds table)
-  source_translation_sigma_m: 2.0     # [m] absolute error of the pose source the sweeps were assembled with (GPS); default 2
-  source_rotation_sigma_rad: 0.05     # [rad] its attitude error; default 0.05
-  walk_translation_m_per_sqrt_s: 0.05 # [m/sqrt(s)] how fast that error drifts (relative motion over seconds is good); default 0.05
-  walk_rotation_rad_per_sqrt_s: 0.002 # [rad/sqrt(s)]; default 0.002
   registration_floor_m: 0.05          # [m] added to a registration's std (ICP's own says mm, a sweep is distorted by cm); default 0.05
   registration_floor_rad: 0.002       # [rad]; default 0.002
   sweep_neighbours: 2                 # [-] each sweep is registered to this many sweeps before it (0 = to the earlier map only); default 2

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -68,6 +69,68 @@ double accumulate(const std::vector<Eigen::Vector3f>& moved, const PointMap& map
   return sse;
 }
 
+// Swaps the (translation, rotation) blocks of a 6-vector ordering.
+Eigen::Matrix<double, 6, 6> swapBlocks() {
+  Eigen::Matrix<double, 6, 6> s = Eigen::Matrix<double, 6, 6>::Zero();
+  s.block<3, 3>(0, 3).setIdentity();
+  s.block<3, 3>(3, 0).setIdentity();
+  return s;
+}
+
+// Moves a (t, w) covariance of a left perturbation from rotations about `from_m` to rotations
+// about `to_m`: t_to = t_from + w x (to - from).
+Eigen::Matrix<double, 6, 6> rereference(const Eigen::Matrix<double, 6, 6>& cov,
+                                        const Eigen::Vector3d& from_m,
+                                        const Eigen::Vector3d& to_m) {
+  Eigen::Matrix<double, 6, 6> J = Eigen::Matrix<double, 6, 6>::Identity();
+  J.block<3, 3>(0, 3) = -skew(to_m - from_m);
+  return J * cov * J.transpose();
+}
+
+// The left perturbation (w [rad], t [m] at `center`) that takes `from` to `to`.
+Eigen::Matrix<double, 6, 1> perturbation(const Eigen::Isometry3d& to, const Eigen::Isometry3d& from,
+                                         const Eigen::Vector3d& center) {
+  const Eigen::Isometry3d delta = to * from.inverse();
+  const Eigen::AngleAxisd aa(delta.linear());
+  Eigen::Matrix<double, 6, 1> x;
+  x.head<3>() = aa.angle() * aa.axis();
+  x.tail<3>() = delta * center - center;
+  return x;
+}
+
+// The transform `base` moved by the left perturbation x = (w, t at `center`).
+Eigen::Isometry3d perturbed(const Eigen::Isometry3d& base, const Eigen::Matrix<double, 6, 1>& x,
+                            const Eigen::Vector3d& center) {
+  const Eigen::Vector3d omega = x.head<3>();
+  const double angle = omega.norm();
+  Eigen::Matrix3d dR = Eigen::Matrix3d::Identity();
+  if (angle > 0.0) dR = Eigen::AngleAxisd(angle, omega / angle).toRotationMatrix();
+  Eigen::Isometry3d delta = Eigen::Isometry3d::Identity();
+  delta.linear() = dR;
+  delta.translation() = center + x.tail<3>() - dR * center;
+  return delta * base;
+}
+
+// Chi-square quantile with `dof` degrees of freedom at the one-sided normal quantile z
+// (Wilson-Hilferty; within 3 % of the exact bound for z around 3).
+double chiSquareBound(int dof, double z) {
+  const double k = static_cast<double>(dof);
+  const double a = 2.0 / (9.0 * k);
+  return k * std::pow(1.0 - a + z * std::sqrt(a), 3);
+}
+
+// A covariance of the scaled variables (rot * lever, t) about `center` as (t, w) about
+// `reference_m`. A pure translation (rotation not estimated) is the same at every point: no shift.
+Eigen::Matrix<double, 6, 6> fromScaled(const Eigen::Matrix<double, 6, 6>& cov_scaled,
+                                       const Eigen::Matrix<double, 6, 1>& scale,
+                                       const Eigen::Vector3d& center,
+                                       const Eigen::Vector3d& reference_m, bool rotate) {
+  const Eigen::Matrix<double, 6, 6> cov_center =
+      scale.asDiagonal().inverse() * cov_scaled * scale.asDiagonal().inverse();
+  const Eigen::Matrix<double, 6, 6> cov_t_w = swapBlocks() * cov_center * swapBlocks().transpose();
+  return rotate ? rereference(cov_t_w, center, reference_m) : cov_t_w;
+}
+
 }  // namespace
 
 IcpRegistration::IcpRegistration(const ReadingFilterParams& filters, const IcpParams& icp)
@@ -79,9 +142,30 @@ std::vector<Eigen::Vector3f> IcpRegistration::filterReading(
                          static_cast<std::size_t>(filters_.max_points), filters_.random_seed);
 }
 
+RegistrationPrior IcpRegistration::boundsPrior(const Eigen::Isometry3d& transform) const {
+  // The bounds as one sigma, capped so that an unbounded config still gives a proper Gaussian.
+  const double t = std::min(icp_.max_translation_correction_m, 1.0e4);
+  const double r = std::min(icp_.max_rotation_correction_rad, 10.0);
+  RegistrationPrior prior;
+  prior.transform = transform;
+  prior.covariance.setZero();
+  prior.covariance.diagonal() << t * t, t * t, t * t, r * r, r * r, r * r;
+  return prior;
+}
+
+RegistrationResult IcpRegistration::registerPoints(const std::vector<Eigen::Vector3f>& reading,
+                                                   const PointMap& map,
+                                                   const Eigen::Isometry3d& initial_guess,
+                                                   const Eigen::Vector3d& covariance_reference_m,
+                                                   bool filter) const {
+  return registerPoints(reading, map, initial_guess, boundsPrior(initial_guess),
+                        covariance_reference_m, filter);
+}
+
 RegistrationResult IcpRegistration::registerPoints(const std::vector<Eigen::Vector3f>& reading_in,
                                                    const PointMap& map,
                                                    const Eigen::Isometry3d& initial_guess,
+                                                   const RegistrationPrior& prior,
                                                    const Eigen::Vector3d& covariance_reference_m,
                                                    bool filter) const {
   RegistrationResult result;
@@ -105,6 +189,11 @@ RegistrationResult IcpRegistration::registerPoints(const std::vector<Eigen::Vect
   }
   if (!initial_guess.matrix().allFinite()) {
     result.reason = "initial guess is not finite";
+    return result;
+  }
+  if (!prior.transform.matrix().allFinite() || !prior.covariance.allFinite() ||
+      prior.covariance.llt().info() != Eigen::Success) {
+    result.reason = "prior is not finite or its covariance not positive definite";
     return result;
   }
 
@@ -209,12 +298,9 @@ RegistrationResult IcpRegistration::registerPoints(const std::vector<Eigen::Vect
     double spread_sq = 0.0;
     const double sse = accumulate(moved, map, pairs, kept, center, &H, &g, &spread_sq);
     normalise(kept, spread_sq);
-    // Gauss-Newton step restricted to the eigenvectors the sweep knows better than the prior:
-    // y = D x, H_n y = -D^-1 g / N. The residual RMS left after the full step is the sweep's
-    // systematic error (its distortion is correlated over the whole sweep, so it does not average
-    // down with N); along v_i it moves the solution by about rms / sqrt(lambda_i) [m], which must
-    // stay below what the prior knows there: the translation bound for translations,
-    // prior_rotation_sigma * lever for rotations.
+    // Gauss-Newton step restricted to the eigenvectors the geometry constrains: y = D x,
+    // H_n y = -D^-1 g / N. What the prior knows is weighed in once ICP has converged
+    // (fuseWithPrior), so the iteration itself is plain ICP on the constrained subspace.
     const Eigen::Matrix<double, 6, 1> g_norm =
         scale.asDiagonal().inverse() * g / static_cast<double>(kept);
     double explained = 0.0;  // [m^2] per pair, predicted decrease of the mean squared residual
@@ -230,39 +316,31 @@ RegistrationResult IcpRegistration::registerPoints(const std::vector<Eigen::Vect
     // floor applies from the fine stage on.
     const bool fine_stage = fine_d2 < coarse_d2 && max_d2 <= fine_d2;
     const double step_min_eig = fine_stage ? noiseFloor(residual_rms) : min_eig;
-    Eigen::Matrix<double, 6, 1> prior_var;
-    const double rot_sigma_m = icp_.prior_rotation_sigma_rad * scale(0);
-    prior_var << rot_sigma_m * rot_sigma_m, rot_sigma_m * rot_sigma_m, rot_sigma_m * rot_sigma_m,
-        Eigen::Vector3d::Constant(icp_.max_translation_correction_m *
-                                  icp_.max_translation_correction_m);
     Eigen::Matrix<double, 6, 1> y = Eigen::Matrix<double, 6, 1>::Zero();
+    double step_in_sigmas = 0.0;  // largest step along a direction over the sweep's error there
     for (int i = 0; i < 6; ++i) {
       const double lambda = eig.eigenvalues()(i);
       if (!(lambda >= step_min_eig) || lambda <= 0.0) continue;
       const Eigen::Matrix<double, 6, 1> v = eig.eigenvectors().col(i);
-      // Only rotations: the prior's metre-level translation error is what ICP is there for.
-      const bool rotation_like = v.head<3>().squaredNorm() > 0.5;
-      const double prior_sigma_m = std::sqrt(v.cwiseAbs2().dot(prior_var));
-      if (rotation_like && residual_rms > prior_sigma_m * std::sqrt(lambda)) continue;
       y -= v * (v.dot(g_norm) / lambda);
+      const double sigma = std::max(residual_rms, kMinSystematicErrorM) / std::sqrt(lambda);
+      step_in_sigmas = std::max(step_in_sigmas, std::abs(v.dot(g_norm) / lambda) / sigma);
     }
     const Eigen::Matrix<double, 6, 1> x = scale.asDiagonal().inverse() * y;
     if (!x.allFinite()) {
       result.reason = "point-to-plane system is singular (degenerate geometry)";
       return result;
     }
-    const Eigen::Vector3d omega = x.head<3>();
+    T = perturbed(T, x, center);
     const Eigen::Vector3d dt = x.tail<3>();
-    const double angle = omega.norm();
-    Eigen::Matrix3d dR = Eigen::Matrix3d::Identity();
-    if (angle > 0.0) dR = Eigen::AngleAxisd(angle, omega / angle).toRotationMatrix();
-    Eigen::Isometry3d delta = Eigen::Isometry3d::Identity();
-    delta.linear() = dR;
-    delta.translation() = center + dt - dR * center;
-    T = delta * T;
+    const double angle = x.head<3>().norm();
     const double coarse = stride > 1 ? 10.0 : 1.0;
-    if (dt.norm() < coarse * icp_.min_translation_increment_m &&
-        angle < coarse * icp_.min_rotation_increment_rad) {
+    // A stage also ends when the steps are a small fraction of what the sweep can claim: a
+    // creep along a weak direction as the pairs change, or a trimmed pair set flipping between
+    // two neighbouring solutions (a limit cycle), would otherwise never meet the thresholds.
+    if ((dt.norm() < coarse * icp_.min_translation_increment_m &&
+         angle < coarse * icp_.min_rotation_increment_rad) ||
+        step_in_sigmas < icp_.min_increment_sigma_fraction) {
       if (stride > 1) {
         stride = 1;
         continue;
@@ -302,7 +380,10 @@ RegistrationResult IcpRegistration::registerPoints(const std::vector<Eigen::Vect
          << eig.eigenvectors().col(i).transpose() << ") eigenvalue " << eig.eigenvalues()(i);
   }
 
-  // Correction relative to the prior, measured at the reading centroid.
+  fuseWithPrior(prior, covariance_reference_m, center, scale, eig, &result);
+  T = result.transform;
+
+  // Correction relative to the initial guess, measured at the reading centroid.
   Eigen::Vector3d reading_centroid = Eigen::Vector3d::Zero();
   for (const auto& p : reading) reading_centroid += p.cast<double>();
   reading_centroid /= static_cast<double>(reading.size());
@@ -323,17 +404,7 @@ RegistrationResult IcpRegistration::registerPoints(const std::vector<Eigen::Vect
                                   : kUnconstrainedVariance;
       cov_scaled += variance * eig.eigenvectors().col(i) * eig.eigenvectors().col(i).transpose();
     }
-    const Eigen::Matrix<double, 6, 6> cov_center =
-        scale.asDiagonal().inverse() * cov_scaled * scale.asDiagonal().inverse();
-    Eigen::Matrix<double, 6, 6> reorder = Eigen::Matrix<double, 6, 6>::Zero();
-    reorder.block<3, 3>(0, 3).setIdentity();
-    reorder.block<3, 3>(3, 0).setIdentity();
-    Eigen::Matrix<double, 6, 6> shift = Eigen::Matrix<double, 6, 6>::Identity();
-    shift.block<3, 3>(0, 3) = -skew(covariance_reference_m - center);
-    // A pure translation (rotation not estimated) is the same at every point: no shift.
-    const Eigen::Matrix<double, 6, 6> A =
-        rotate ? Eigen::Matrix<double, 6, 6>(shift * reorder) : reorder;
-    result.covariance = A * cov_center * A.transpose();
+    result.covariance = fromScaled(cov_scaled, scale, center, covariance_reference_m, rotate);
   }
 
   // Every failed check is named (a sweep that slid off a small overlap is also unconverged).
@@ -356,6 +427,15 @@ RegistrationResult IcpRegistration::registerPoints(const std::vector<Eigen::Vect
                             icp_.max_unconstrained_directions,
                             " allowed; directions in [rot*lever, ", "trans]: ", weak.str(), ")"));
   }
+  if (result.constrained_directions == 0) {
+    failed.push_back(concat("degenerate geometry: no direction constrained (every normalised ",
+                            "Hessian eigenvalue below ", result.eigenvalue_floor, ")"));
+  } else if (result.prior_mahalanobis_sq > result.prior_gate) {
+    failed.push_back(concat("inconsistent with the prior: the sweep's solution lies ",
+                            std::sqrt(result.prior_mahalanobis_sq), " sigma from it over ",
+                            result.constrained_directions, " constrained directions (bound ",
+                            std::sqrt(result.prior_gate), ")"));
+  }
   if (result.correction_translation_m > icp_.max_translation_correction_m) {
     failed.push_back(concat("correction of ", result.correction_translation_m,
                             " m exceeds the bound of ", icp_.max_translation_correction_m, " m"));
@@ -377,6 +457,54 @@ RegistrationResult IcpRegistration::registerPoints(const std::vector<Eigen::Vect
   result.accepted = result.reason.empty();
   if (!result.accepted) result.transform = initial_guess;
   return result;
+}
+
+void IcpRegistration::fuseWithPrior(const RegistrationPrior& prior,
+                                    const Eigen::Vector3d& reference_m,
+                                    const Eigen::Vector3d& center,
+                                    const Eigen::Matrix<double, 6, 1>& scale,
+                                    const Eigen::SelfAdjointEigenSolver<Matrix6>& eig,
+                                    RegistrationResult* result) const {
+  using Vector6 = Eigen::Matrix<double, 6, 1>;
+  // ICP's information in the scaled variables: along each constrained eigenvector the sweep's
+  // systematic error (the residual RMS; a sweep's distortion is correlated, it does not average
+  // down over its pairs) moves the solution by rms / sqrt(lambda - floor) [m]. The floor is the
+  // part of the eigenvalue that noisy normals create without geometry behind it, so a direction
+  // just above it (the slope of a bank, its gentle curvature) is worth little against the prior.
+  const double rms = std::max(result->residual_rms_m, kMinSystematicErrorM);
+  Matrix6 icp_information = Matrix6::Zero();
+  for (int i = 0; i < 6; ++i) {
+    const double lambda = eig.eigenvalues()(i);
+    if (!(lambda >= result->eigenvalue_floor) || lambda <= 0.0) continue;
+    const double geometric = lambda - result->eigenvalue_floor;
+    icp_information += (geometric / (rms * rms)) * eig.eigenvectors().col(i) *
+                       eig.eigenvectors().col(i).transpose();
+    ++result->constrained_directions;
+  }
+  // The prior in the same variables: (t, w) about the reference -> (w * lever, t) about center.
+  const Matrix6 prior_center =
+      swapBlocks() * rereference(prior.covariance, reference_m, center) * swapBlocks().transpose();
+  const Matrix6 prior_scaled = scale.asDiagonal() * prior_center * scale.asDiagonal();
+  const Matrix6 prior_information = prior_scaled.ldlt().solve(Matrix6::Identity());
+  const Vector6 x_icp = perturbation(result->solution, prior.transform, center);
+  const Vector6 y_icp = scale.asDiagonal() * x_icp;
+  // Product of the two Gaussians (the prior's mean is 0): posterior mean and information; the
+  // minimum of the joint cost is the innovation's Mahalanobis^2, y^T (R + P)^-1 y.
+  const Matrix6 information = icp_information + prior_information;
+  const Eigen::LDLT<Matrix6> posterior(information);
+  const Vector6 b = icp_information * y_icp;
+  const Vector6 y_post = posterior.solve(b);
+  result->prior_mahalanobis_sq = std::max(0.0, y_icp.dot(b) - b.dot(y_post));
+  result->prior_gate = result->constrained_directions > 0
+                           ? chiSquareBound(result->constrained_directions, icp_.prior_gate_z)
+                           : 0.0;
+  result->transform = perturbed(prior.transform, scale.asDiagonal().inverse() * y_post, center);
+  result->posterior_covariance = fromScaled(posterior.solve(Matrix6::Identity()), scale, center,
+                                            reference_m, icp_.estimate_rotation);
+  if (!result->transform.matrix().allFinite() || !result->posterior_covariance.allFinite()) {
+    result->transform = result->solution;
+    result->posterior_covariance.setConstant(std::numeric_limits<double>::quiet_NaN());
+  }
 }
 
 }  // namespace asv_map_maintenance

@@ -26,6 +26,20 @@ bool parseMode(const std::string& name, Mode* mode) {
 }
 
 namespace {
+Matrix6 absoluteCovariance(const PoseSourceParams& s) {
+  Matrix6 c = Matrix6::Zero();
+  c.diagonal().head<3>().setConstant(s.translation_sigma_m * s.translation_sigma_m);
+  c.diagonal().tail<3>().setConstant(s.rotation_sigma_rad * s.rotation_sigma_rad);
+  return c;
+}
+
+// The symmetric part of `block` with its eigenvalues clamped to [floor, cap].
+Eigen::Matrix3d clampEigenvalues(const Eigen::Matrix3d& block, double floor, double cap) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(0.5 * (block + block.transpose()));
+  const Eigen::Vector3d clamped = eig.eigenvalues().cwiseMax(floor).cwiseMin(cap);
+  return eig.eigenvectors() * clamped.asDiagonal() * eig.eigenvectors().transpose();
+}
+
 MapMetadata metadataFromParams(const MapFrameParams& f) {
   MapMetadata md;
   md.frame_id = f.frame_id;
@@ -48,6 +62,8 @@ void MapMaintainer::reset() {
   map_.reset(new PointMap(params_.map, params_.map_filters));
   map_->metadata() = metadataFromParams(params_.frame);
   correction_.setIdentity();
+  correction_covariance_.setZero();  // the map will be built at this session's priors
+  correction_stamp_s_ = -1e300;
   last_stamp_s_ = -1e300;
   session_counted_ = false;
   localized_ = true;  // an empty map is built at the priors of this session
@@ -77,6 +93,9 @@ void MapMaintainer::loadMap(const std::string& path) {
   session_counted_ = false;
   last_stamp_s_ = -1e300;  // a new session may replay older recordings
   localized_ = map_->size() == 0;
+  // Another session's map: the correction is the difference of two sessions' GPS errors.
+  correction_covariance_ = absoluteCovariance(params_.pose_graph.source);
+  correction_stamp_s_ = -1e300;
   last_relocalization_s_ = -1e300;
   last_accepted_s_ = -1e300;
   held_.clear();
@@ -98,8 +117,11 @@ bool MapMaintainer::relocalize(const std::vector<Eigen::Vector3f>& points,
       if ((i == 0 && j == 0) || shift.norm() > r.search_radius_m + 1e-9) continue;  // 0: tried
       const Eigen::Isometry3d shifted = Eigen::Translation3d(shift) * guess;
       ++tried;
-      tried_results.push_back(
-          icp_.registerPoints(points, *map_, shifted, (shifted * prior_pose).translation()));
+      // The prior stays the unshifted guess, as uncertain as the pose source allows: the shift
+      // only starts ICP in another basin.
+      const Eigen::Vector3d about_m = (guess * prior_pose).translation();
+      tried_results.push_back(icp_.registerPoints(points, *map_, shifted,
+                                                  registrationPrior(0.0, about_m, true), about_m));
     }
   }
   const auto place = [&](const RegistrationResult& x) {
@@ -109,6 +131,7 @@ bool MapMaintainer::relocalize(const std::vector<Eigen::Vector3f>& points,
   for (std::size_t k = 0; k < tried_results.size(); ++k) {
     const RegistrationResult& x = tried_results[k];
     if (!x.accepted) continue;
+    if (x.unconstrained_directions > r.max_unconstrained_directions) continue;
     const bool first = best == tried_results.size();
     const bool more = !first && x.overlap_ratio > tried_results[best].overlap_ratio;
     const bool tie = !first && x.overlap_ratio == tried_results[best].overlap_ratio &&
@@ -142,6 +165,51 @@ bool MapMaintainer::relocalize(const std::vector<Eigen::Vector3f>& points,
   ++counters_.relocalizations;
   *found = chosen;
   return true;
+}
+
+RegistrationPrior MapMaintainer::registrationPrior(double stamp_s, const Eigen::Vector3d& about_m,
+                                                   bool relocalizing) const {
+  const PoseSourceParams& s = params_.pose_graph.source;
+  RegistrationPrior prior;
+  prior.transform = correction_;
+  if (relocalizing) {
+    prior.covariance = absoluteCovariance(s);
+    return prior;
+  }
+  // The correction's rotation uncertainty moves its translation uncertainty with the lever.
+  Matrix6 c = correction_covariance_;
+  Eigen::Matrix<double, 6, 6> J = Eigen::Matrix<double, 6, 6>::Identity();
+  const Eigen::Vector3d lever = about_m - correction_about_m_;
+  J.block<3, 3>(0, 3) << 0, lever.z(), -lever.y(), -lever.z(), 0, lever.x(), lever.y(), -lever.x(),
+      0;
+  c = J * c * J.transpose();
+  const double dt_s =
+      correction_stamp_s_ > -1e299 ? std::max(0.0, stamp_s - correction_stamp_s_) : 0.0;
+  c.diagonal().head<3>().array() +=
+      s.walk_translation_m_per_sqrt_s * s.walk_translation_m_per_sqrt_s * dt_s;
+  c.diagonal().tail<3>().array() +=
+      s.walk_rotation_rad_per_sqrt_s * s.walk_rotation_rad_per_sqrt_s * dt_s;
+  // Never less than the walk over a second (a proper Gaussian), never more than the absolute error.
+  const Eigen::Matrix3d t =
+      clampEigenvalues(c.topLeftCorner<3, 3>(), std::pow(s.walk_translation_m_per_sqrt_s, 2),
+                       std::pow(s.translation_sigma_m, 2));
+  const Eigen::Matrix3d w =
+      clampEigenvalues(c.bottomRightCorner<3, 3>(), std::pow(s.walk_rotation_rad_per_sqrt_s, 2),
+                       std::pow(s.rotation_sigma_rad, 2));
+  const bool clamped =
+      !t.isApprox(c.topLeftCorner<3, 3>(), 1e-9) || !w.isApprox(c.bottomRightCorner<3, 3>(), 1e-9);
+  if (clamped) c.setZero();  // the cross terms of a clamped block are no longer consistent
+  c.topLeftCorner<3, 3>() = t;
+  c.bottomRightCorner<3, 3>() = w;
+  prior.covariance = c;
+  return prior;
+}
+
+void MapMaintainer::setCorrectionKnown(const Matrix6& covariance, const Eigen::Vector3d& about_m,
+                                       double stamp_s) {
+  correction_covariance_ = covariance;
+  correction_about_m_ = about_m;
+  correction_stamp_s_ = stamp_s;
 }
 
 SweepOutcome MapMaintainer::processSweep(Sweep sweep, const Eigen::Isometry3d& prior_pose) {
@@ -196,18 +264,32 @@ SweepOutcome MapMaintainer::processSweepOnline(Sweep sweep, const Eigen::Isometr
     out.map_initialised = true;
     out.registration.accepted = true;
     last_accepted_s_ = sweep.stamp_s;
+    setCorrectionKnown(Matrix6::Zero(), prior_pose.translation(), sweep.stamp_s);
     out.registration.transform = correction_;
     out.corrected_pose = correction_ * prior_pose;
     return out;
   }
 
   const Eigen::Isometry3d guess = correction_;
-  out.registration =
-      icp_.registerPoints(sweep.points, *map_, guess, (guess * prior_pose).translation());
   const RelocalizationParams& reloc = params_.relocalization;
   const bool stale = reloc.lost_after_s > 0.0 && last_accepted_s_ > -1e299 &&
                      sweep.stamp_s - last_accepted_s_ > reloc.lost_after_s;
-  if (!out.registration.accepted && (!localized_ || stale) && reloc.enabled &&
+  const Eigen::Vector3d about_m = (guess * prior_pose).translation();
+  const bool searching = !localized_ || stale;
+  out.registration = icp_.registerPoints(
+      sweep.points, *map_, guess, registrationPrior(sweep.stamp_s, about_m, searching), about_m);
+  const int pinned_max = reloc.max_unconstrained_directions;
+  if (searching && out.registration.accepted &&
+      out.registration.unconstrained_directions > pinned_max) {
+    // With the prior as loose as the pose source's absolute error, a partly constrained fit may
+    // be any of the places along the free directions: not a place found.
+    out.registration.accepted = false;
+    out.registration.transform = guess;
+    out.registration.reason =
+        "relocalising: " + std::to_string(out.registration.unconstrained_directions) +
+        " directions free (a place must be pinned, at most " + std::to_string(pinned_max) + ")";
+  }
+  if (!out.registration.accepted && searching && reloc.enabled &&
       sweep.stamp_s - last_relocalization_s_ >= reloc.retry_period_s) {
     // The session's GPS offsets are not the map's: look for the place around the prior.
     last_relocalization_s_ = sweep.stamp_s;
@@ -241,6 +323,7 @@ SweepOutcome MapMaintainer::processSweepOnline(Sweep sweep, const Eigen::Isometr
   }
   ++counters_.registrations_accepted;
   correction_ = out.registration.transform;
+  setCorrectionKnown(out.registration.posterior_covariance, about_m, sweep.stamp_s);
   out.corrected_pose = correction_ * prior_pose;
   // The registration covariance is about the prior base_link position (guess applied).
 

@@ -40,18 +40,19 @@ MapMaintenanceParams readParams(asv_common::StrictConfig* c, const std::string& 
       c->getDouble(k("icp.checkers.min_translation_increment_m"), 0.0, 1.0);
   icp.min_rotation_increment_rad =
       c->getDouble(k("icp.checkers.min_rotation_increment_rad"), 0.0, 1.0);
+  icp.min_increment_sigma_fraction =
+      c->getDouble(k("icp.checkers.min_increment_sigma_fraction"), 0.0, 10.0);
   icp.max_translation_correction_m =
       c->getDouble(k("icp.checkers.max_translation_correction_m"), 0.0, kInf);
   icp.max_rotation_correction_rad =
       c->getDouble(k("icp.checkers.max_rotation_correction_rad"), 0.0, 3.15);
-  icp.prior_rotation_sigma_rad =
-      c->getDouble(k("icp.checkers.prior_rotation_sigma_rad"), 1e-6, 3.15);
   icp.overlap_distance_m = c->getDouble(k("icp.acceptance.overlap_distance_m"), 0.001, 100.0);
   icp.min_overlap_ratio = c->getDouble(k("icp.acceptance.min_overlap_ratio"), 0.0, 1.0);
   icp.min_hessian_eigenvalue = c->getDouble(k("icp.acceptance.min_hessian_eigenvalue"), 0.0, 1.0);
   icp.normal_support_m = c->getDouble(k("icp.acceptance.normal_support_m"), 0.01, 100.0);
   icp.max_unconstrained_directions =
       c->getInt(k("icp.acceptance.max_unconstrained_directions"), 0, 5);
+  icp.prior_gate_z = c->getDouble(k("icp.acceptance.prior_gate_z"), 0.0, 100.0);
   icp.min_correspondences = c->getInt(k("icp.acceptance.min_correspondences"), 6, 10000000);
   icp.estimate_rotation =
       c->getString(k("icp.error_minimizer"), {"point_to_plane", "point_to_plane_translation"}) !=
@@ -98,6 +99,8 @@ MapMaintenanceParams readParams(asv_common::StrictConfig* c, const std::string& 
   r.grid_step_m = c->getDouble(k("relocalization.grid_step_m"), 0.1, 100.0);
   r.min_overlap_margin = c->getDouble(k("relocalization.min_overlap_margin"), 0.0, 1.0);
   r.distinct_solution_m = c->getDouble(k("relocalization.distinct_solution_m"), 0.01, 100.0);
+  r.max_unconstrained_directions =
+      c->getInt(k("relocalization.max_unconstrained_directions"), 0, 5);
   r.retry_period_s = c->getDouble(k("relocalization.retry_period_s"), 0.0, 1e6);
   r.lost_after_s = c->getDouble(k("relocalization.lost_after_s"), 0.0, 1e7);
   if (r.search_radius_m / r.grid_step_m > 20.0)
@@ -106,13 +109,13 @@ MapMaintenanceParams readParams(asv_common::StrictConfig* c, const std::string& 
 
   auto& g = p.pose_graph;
   g.enabled = c->getBool(k("pose_graph.enabled"));
-  g.source_translation_sigma_m =
-      c->getDouble(k("pose_graph.source_translation_sigma_m"), 1e-3, 1e4);
-  g.source_rotation_sigma_rad = c->getDouble(k("pose_graph.source_rotation_sigma_rad"), 1e-5, 10.0);
-  g.walk_translation_m_per_sqrt_s =
-      c->getDouble(k("pose_graph.walk_translation_m_per_sqrt_s"), 1e-5, 100.0);
-  g.walk_rotation_rad_per_sqrt_s =
-      c->getDouble(k("pose_graph.walk_rotation_rad_per_sqrt_s"), 1e-7, 10.0);
+  auto& s = g.source;
+  s.translation_sigma_m = c->getDouble(k("pose_source.translation_sigma_m"), 1e-3, 1e4);
+  s.rotation_sigma_rad = c->getDouble(k("pose_source.rotation_sigma_rad"), 1e-5, 10.0);
+  s.walk_translation_m_per_sqrt_s =
+      c->getDouble(k("pose_source.walk_translation_m_per_sqrt_s"), 1e-5, 100.0);
+  s.walk_rotation_rad_per_sqrt_s =
+      c->getDouble(k("pose_source.walk_rotation_rad_per_sqrt_s"), 1e-7, 10.0);
   g.registration_floor_m = c->getDouble(k("pose_graph.registration_floor_m"), 1e-4, 100.0);
   g.registration_floor_rad = c->getDouble(k("pose_graph.registration_floor_rad"), 1e-6, 1.0);
   g.sweep_neighbours = c->getInt(k("pose_graph.sweep_neighbours"), 0, 20);

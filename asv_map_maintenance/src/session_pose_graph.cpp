@@ -125,8 +125,8 @@ PoseGraphSolution solvePoseGraph(const std::vector<GraphNode>& nodes,
   out.corrections.assign(nodes.size(), Vector6d::Zero());
   if (nodes.empty()) return out;
   Factors factors;
-  const Matrix6d source_W = diagonal(1.0 / std::pow(params.source_translation_sigma_m, 2),
-                                     1.0 / std::pow(params.source_rotation_sigma_rad, 2));
+  const Matrix6d source_W = diagonal(1.0 / std::pow(params.source.translation_sigma_m, 2),
+                                     1.0 / std::pow(params.source.rotation_sigma_rad, 2));
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     if (!nodes[i].position_m.allFinite() || !std::isfinite(nodes[i].stamp_s))
       throw std::invalid_argument("pose graph: node " + std::to_string(i) + " is not finite");
@@ -141,8 +141,8 @@ PoseGraphSolution solvePoseGraph(const std::vector<GraphNode>& nodes,
     Factor walk =
         relativeFactor(static_cast<int>(i - 1), static_cast<int>(i), nodes[i - 1], nodes[i]);
     // A floor of a millimetre / 10 urad keeps sweeps close in time from being welded together.
-    walk.W = diagonal(1.0 / (std::pow(params.walk_translation_m_per_sqrt_s, 2) * dt + 1e-6),
-                      1.0 / (std::pow(params.walk_rotation_rad_per_sqrt_s, 2) * dt + 1e-10));
+    walk.W = diagonal(1.0 / (std::pow(params.source.walk_translation_m_per_sqrt_s, 2) * dt + 1e-6),
+                      1.0 / (std::pow(params.source.walk_rotation_rad_per_sqrt_s, 2) * dt + 1e-10));
     factors.push_back(walk);
   }
   const Matrix6d floor = diagonal(std::pow(params.registration_floor_m, 2),

@@ -75,7 +75,9 @@ TEST(IcpSynthetic, RecoversKnownTransformOnHarbourScene) {
   EXPECT_LT(std::sqrt(r.covariance(0, 0)), 0.01);
 }
 
-TEST(IcpSynthetic, SingleWallIsRejectedAsDegenerate) {
+TEST(IcpSynthetic, SingleWallCorrectsAlongItsNormalAndKeepsThePriorAlongIt) {
+  // One plane (x = 8) constrains its normal translation and the two tilts; along the wall and
+  // about its normal the geometry says nothing, so the prior is kept there with its covariance.
   const MapMaintenanceParams p = defaults();
   const PointMap map = buildMap(asv_test::singleWallScene(), p);
   asv_test::ScanPattern pattern;
@@ -88,11 +90,82 @@ TEST(IcpSynthetic, SingleWallIsRejectedAsDegenerate) {
   IcpRegistration icp(p.reading_filters, p.icp);
   const RegistrationResult r =
       icp.registerPoints(sweep.points, map, Eigen::Isometry3d::Identity(), Eigen::Vector3d::Zero());
-  std::printf("[single wall] accepted=%d reason='%s' min_eig=%.2e\n", r.accepted, r.reason.c_str(),
-              r.min_eigenvalue);
+  std::printf("[single wall] accepted=%d reason='%s' constrained=%d t=(%.4f %.4f %.4f)\n",
+              r.accepted, r.reason.c_str(), r.constrained_directions, r.transform.translation().x(),
+              r.transform.translation().y(), r.transform.translation().z());
+  ASSERT_TRUE(r.accepted) << r.reason;
+  EXPECT_EQ(r.constrained_directions, 3);
+  EXPECT_NEAR(r.transform.translation().x(), -0.2, 0.01);  // the normal: corrected
+  EXPECT_NEAR(r.transform.translation().y(), 0.0, 0.01);   // along the wall: the prior
+  EXPECT_NEAR(r.transform.translation().z(), 0.0, 0.01);
+  // The posterior knows the normal well and the in-plane translations as the prior does
+  // (boundsPrior: the 1 m bound as one sigma).
+  EXPECT_LT(std::sqrt(r.posterior_covariance(0, 0)), 0.05);
+  EXPECT_NEAR(std::sqrt(r.posterior_covariance(1, 1)), 1.0, 0.05);
+  EXPECT_NEAR(std::sqrt(r.posterior_covariance(2, 2)), 1.0, 0.05);
+}
+
+TEST(IcpSynthetic, NoConstrainedDirectionIsRejectedAsDegenerate) {
+  const MapMaintenanceParams p = defaults();
+  const PointMap map = buildMap(asv_test::singleWallScene(), p);
+  asv_test::ScanPattern pattern;
+  pattern.seed = 5;
+  pattern.azimuth_step_rad = 0.0123f;
+  const Sweep sweep = asv_test::castSweep(asv_test::singleWallScene(), {0.f, 1.f, 1.5f},
+                                          {0.f, 1.f, 1.5f}, pattern, 1.0);
+  MapMaintenanceParams strict = p;
+  strict.icp.min_hessian_eigenvalue = 2.0;  // above every eigenvalue (at most 1 per pair)
+  IcpRegistration icp(strict.reading_filters, strict.icp);
+  const RegistrationResult r =
+      icp.registerPoints(sweep.points, map, Eigen::Isometry3d::Identity(), Eigen::Vector3d::Zero());
   EXPECT_FALSE(r.accepted);
-  EXPECT_NE(r.reason.find("degenerate"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("degenerate geometry: no direction constrained"), std::string::npos)
+      << r.reason;
   EXPECT_TRUE(r.transform.isApprox(Eigen::Isometry3d::Identity()));  // prior kept
+}
+
+// The harbour sweep displaced by 0.4 m: ICP finds it; whether it is right depends on the prior.
+RegistrationResult registerWithPrior(double prior_sigma_m, Eigen::Isometry3d* truth) {
+  const MapMaintenanceParams p = defaults();
+  const PointMap map = buildMap(asv_test::harbourScene(), p);
+  asv_test::ScanPattern pattern;
+  pattern.range_noise_m = 0.005f;
+  pattern.seed = 21;
+  pattern.azimuth_step_rad = 0.0123f;
+  Sweep sweep = asv_test::castSweep(asv_test::harbourScene(), {1.f, 1.f, 1.5f}, {1.f, 1.f, 1.5f},
+                                    pattern, 1.0);
+  *truth = makeTransform(0.0, 0.0, 0.0, {0.4, 0.0, 0.0});
+  asv_map_maintenance::transformSweep(truth->inverse(), &sweep);
+  IcpRegistration icp(p.reading_filters, p.icp);
+  RegistrationPrior prior;
+  prior.covariance.setZero();
+  prior.covariance.diagonal() << Eigen::Vector3d::Constant(prior_sigma_m * prior_sigma_m),
+      Eigen::Vector3d::Constant(0.01 * 0.01);
+  return icp.registerPoints(sweep.points, map, Eigen::Isometry3d::Identity(), prior,
+                            {1.f, 1.f, 1.5f});
+}
+
+TEST(IcpSynthetic, SolutionFarOutsideThePriorIsRefusedAsInconsistent) {
+  Eigen::Isometry3d truth;
+  // The prior claims 5 cm; the sweep says 0.4 m (8 sigma): an alias or a false lock.
+  const RegistrationResult r = registerWithPrior(0.05, &truth);
+  std::printf("[tight prior] accepted=%d reason='%s' m2=%.1f gate=%.1f\n", r.accepted,
+              r.reason.c_str(), r.prior_mahalanobis_sq, r.prior_gate);
+  EXPECT_FALSE(r.accepted);
+  EXPECT_NE(r.reason.find("inconsistent with the prior"), std::string::npos) << r.reason;
+  EXPECT_NEAR(r.solution.translation().x(), 0.4, 0.01);  // ICP itself found it
+  EXPECT_TRUE(r.transform.isApprox(Eigen::Isometry3d::Identity()));
+}
+
+TEST(IcpSynthetic, ConsistentSolutionIsFusedWithThePrior) {
+  Eigen::Isometry3d truth;
+  const RegistrationResult r = registerWithPrior(0.5, &truth);
+  ASSERT_TRUE(r.accepted) << r.reason;
+  EXPECT_LT(r.prior_mahalanobis_sq, r.prior_gate);
+  EXPECT_EQ(r.constrained_directions, 6);
+  // The harbour pins every direction far better than 0.5 m: the fused transform is ICP's.
+  EXPECT_LT((r.transform.translation() - truth.translation()).norm(), 0.01);
+  EXPECT_LT(std::sqrt(r.posterior_covariance(0, 0)), 0.05);
 }
 
 TEST(IcpSynthetic, TooLittleOverlapIsRejected) {

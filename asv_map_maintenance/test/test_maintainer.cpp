@@ -47,6 +47,10 @@ Sweep assembledSweep(const Eigen::Isometry3d& truth, const Eigen::Isometry3d& pr
 
 TEST(MapMaintainer, CorrectsAWrongPriorToTheTruth) {
   MapMaintenanceParams p;
+  // This pose source jumps by 0.3 m and 1.7 deg within a second: its error model says so (the
+  // shipped one, measured on the project's estimators, would refuse the jump as inconsistent).
+  p.pose_graph.source.walk_translation_m_per_sqrt_s = 0.5;
+  p.pose_graph.source.walk_rotation_rad_per_sqrt_s = 0.05;
   MapMaintainer mm(p);
   const Eigen::Isometry3d truth0 = pose(0.0, {0, 0, 0});
   SweepOutcome out = mm.processSweep(assembledSweep(truth0, truth0, 1.0, 1), truth0);

@@ -9,15 +9,24 @@
 // prior is kept there instead of letting ICP slide on noise. Such a registration is accepted as
 // partially constrained, with an uninformative covariance along the unconstrained directions.
 //
-// A registration that does not converge, overlaps the map too little, leaves more directions
-// unconstrained than max_unconstrained_directions (a single wall leaves three) or corrects the
-// prior by more than the bounds is rejected with the reason; the caller keeps its prior.
+// What the caller knows before the sweep (RegistrationPrior, e.g. the pose source's error model)
+// is weighed in once ICP has converged: along each constrained direction the sweep's solution is
+// worth its systematic error (the residual RMS over sqrt(eigenvalue)), the two Gaussians are
+// multiplied, and the result is the posterior (mean and covariance). Along the unconstrained
+// directions the prior is kept. A registration whose solution lies outside the prior's
+// chi-square bound (an alias along the bank, a false lock) is refused, not averaged in.
+//
+// A registration that does not converge, overlaps the map too little, constrains no direction,
+// leaves more directions unconstrained than max_unconstrained_directions, is inconsistent with
+// the prior or corrects the initial guess by more than the bounds is rejected with the reason;
+// the caller keeps its prior.
 #pragma once
 
 #include "asv_map_maintenance/params.h"
 #include "asv_map_maintenance/point_map.h"
 
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 #include <cstddef>
@@ -26,6 +35,21 @@
 
 namespace asv_map_maintenance {
 
+using Matrix6 = Eigen::Matrix<double, 6, 6>;
+
+/// The prior of a registration: the transform the caller expects and its covariance [m^2, rad^2]
+/// of a small left perturbation, ordered (x, y, z, rot_x, rot_y, rot_z) in the map frame,
+/// rotations about the covariance reference point (as RegistrationResult::covariance).
+struct RegistrationPrior {
+  EIGEN_MAKE_ALIGNED_OPERATOR_NEW
+  Eigen::Isometry3d transform = Eigen::Isometry3d::Identity();
+  Matrix6 covariance = Matrix6::Identity();
+};
+
+/// [m] Floor of the systematic error that weighs ICP against the prior (a noise-free synthetic
+/// sweep would otherwise carry infinite information).
+constexpr double kMinSystematicErrorM = 1.0e-4;
+
 struct RegistrationResult {
   EIGEN_MAKE_ALIGNED_OPERATOR_NEW
   bool accepted = false;
@@ -33,13 +57,20 @@ struct RegistrationResult {
   /// Rejected only because too little of the reading lies on the map (it looks at unmapped shore):
   /// the one rejection after which the sweep may still extend the map at the prior pose.
   bool unexplored = false;
-  /// Transform that maps the reading (as given) onto the map; the initial guess when rejected.
+  /// Transform that maps the reading (as given) onto the map: ICP's solution fused with the
+  /// prior; the initial guess when rejected.
   Eigen::Isometry3d transform = Eigen::Isometry3d::Identity();
-  /// What ICP reached before the checks (for diagnostics, also when rejected).
+  /// What ICP alone reached before the fusion and the checks (also when rejected).
   Eigen::Isometry3d solution = Eigen::Isometry3d::Identity();
-  /// Covariance [m^2, rad^2] of a small left perturbation of `transform`, ordered
-  /// (x, y, z, rot_x, rot_y, rot_z) in the map frame, rotations about the covariance reference
-  /// point; sigma^2 * H^-1 with sigma^2 from the kept residuals.
+  /// Covariance of `transform` after the fusion (same layout as `covariance`): the prior's along
+  /// the unconstrained directions. What the next sweep's prior starts from.
+  Matrix6 posterior_covariance = Matrix6::Identity();
+  int constrained_directions = 0;     // eigenvectors at or above eigenvalue_floor
+  double prior_mahalanobis_sq = 0.0;  // [-] innovation of the solution against the prior
+  double prior_gate = 0.0;            // [-] its chi-square bound over constrained_directions
+  /// Covariance [m^2, rad^2] of ICP's own measurement (no prior) as a small left perturbation,
+  /// ordered (x, y, z, rot_x, rot_y, rot_z) in the map frame, rotations about the covariance
+  /// reference point; sigma^2 * H^-1 with sigma^2 from the kept residuals (white-noise model).
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Identity();
   int iterations = 0;
   bool converged = false;
@@ -74,17 +105,30 @@ class IcpRegistration {
   std::vector<Eigen::Vector3f> filterReading(const std::vector<Eigen::Vector3f>& points) const;
 
   /// Registers `reading` (already density-filtered, or pass filter=true) onto `map` starting at
-  /// `initial_guess`. The map's search structure is used as is (never rebuilt here).
+  /// `initial_guess`, weighed against `prior`. The map's search structure is used as is.
+  RegistrationResult registerPoints(const std::vector<Eigen::Vector3f>& reading,
+                                    const PointMap& map, const Eigen::Isometry3d& initial_guess,
+                                    const RegistrationPrior& prior,
+                                    const Eigen::Vector3d& covariance_reference_m,
+                                    bool filter = true) const;
+  /// The same with a weak prior about the initial guess: the correction bounds as one sigma.
   RegistrationResult registerPoints(const std::vector<Eigen::Vector3f>& reading,
                                     const PointMap& map, const Eigen::Isometry3d& initial_guess,
                                     const Eigen::Vector3d& covariance_reference_m,
                                     bool filter = true) const;
+  RegistrationPrior boundsPrior(const Eigen::Isometry3d& transform) const;
 
   const IcpParams& params() const { return icp_; }
 
  private:
   ReadingFilterParams filters_;
   IcpParams icp_;
+  /// Fuses result->solution with the prior (see the file comment): transform,
+  /// posterior_covariance, constrained_directions, prior_mahalanobis_sq, prior_gate.
+  void fuseWithPrior(const RegistrationPrior& prior, const Eigen::Vector3d& reference_m,
+                     const Eigen::Vector3d& center, const Eigen::Matrix<double, 6, 1>& scale,
+                     const Eigen::SelfAdjointEigenSolver<Matrix6>& eig,
+                     RegistrationResult* result) const;
 };
 
 }  // namespace asv_map_maintenance

@@ -109,6 +109,11 @@ class MapMaintainer {
   DynamicProbabilityUpdater dynamic_;
   Mode mode_ = Mode::kMapping;
   Eigen::Isometry3d correction_ = Eigen::Isometry3d::Identity();
+  /// What is known of correction_: covariance [m^2, rad^2] (t, w) about correction_about_m_ at
+  /// correction_stamp_s_ (see registrationPrior).
+  Matrix6 correction_covariance_ = Matrix6::Zero();
+  Eigen::Vector3d correction_about_m_ = Eigen::Vector3d::Zero();
+  double correction_stamp_s_ = -1e300;
   double last_stamp_s_ = -1e300;
   bool session_counted_ = false;
   bool localized_ = true;  // false from loadMap until a registration passes
@@ -132,6 +137,15 @@ class MapMaintainer {
   /// The map before the held sweeps (null: they started an empty map).
   std::unique_ptr<PointMap> window_start_map_;
   SweepOutcome processSweepOnline(Sweep sweep, const Eigen::Isometry3d& prior_pose);
+  /// The prior of a registration at `stamp_s` about `about_m` (base_link's prior position): the
+  /// correction so far, its covariance grown by the pose source's walk since it was known, at
+  /// most the pose source's absolute error (all of it while relocalising).
+  RegistrationPrior registrationPrior(double stamp_s, const Eigen::Vector3d& about_m,
+                                      bool relocalizing) const;
+  /// The correction is known this well from `stamp_s` on (a registration, or the map built at
+  /// the priors).
+  void setCorrectionKnown(const Matrix6& covariance, const Eigen::Vector3d& about_m,
+                          double stamp_s);
   bool holdingSweeps() const { return mode_ == Mode::kMapping && params_.pose_graph.enabled; }
   /// Keeps a copy of a sweep the online step has sanitised and accepted for processing.
   void holdSweep(const Sweep& sweep, const Eigen::Isometry3d& prior_pose);

@@ -34,8 +34,8 @@ struct MapFilterParams {
 /// Matching, outlier rejection, minimisation and checkers of the ICP chain.
 struct IcpParams {
   /// Error minimizer "point_to_plane" (6 DOF; the shipped YAMLs) or "point_to_plane_translation"
-  /// (3 DOF: the prior's attitude is always kept). With 6 DOF, prior_rotation_sigma_rad decides
-  /// per sweep whether a rotation is better known from the sweep or from the prior.
+  /// (3 DOF: the prior's attitude is always kept). With 6 DOF the rotation is weighed against
+  /// the prior's (PoseSourceParams) like the translation.
   bool estimate_rotation = true;
   double max_correspondence_distance_m = 2.0;   // [m] matcher: pairs farther apart are ignored
   double fine_correspondence_distance_m = 1.0;  // [m] after converging at the distance above, ICP
@@ -46,12 +46,12 @@ struct IcpParams {
   int max_iterations = 40;                      // [-] Counter checker
   double min_translation_increment_m = 0.001;   // [m] Differential checker: converged below this
   double min_rotation_increment_rad = 0.0001;   // [rad] Differential checker: converged below this
+  double min_increment_sigma_fraction = 0.1;    // [-] or, in the last stage, when every step is
+                                                //     below this fraction of the sweep's error
+                                                //     along it (residual RMS / sqrt(eigenvalue))
   // [m] Bound checker: |correction| w.r.t. the prior (map_maintenance.yaml: 2.0 for the boat)
   double max_translation_correction_m = 1.0;
   double max_rotation_correction_rad = 0.35;  // [rad] Bound checker
-  double prior_rotation_sigma_rad = 0.5;      // [rad] how well the prior knows its attitude: a
-                                              //     rotation the sweep's residual RMS cannot pin
-                                              //     down better than this is kept at the prior
   double overlap_distance_m = 0.3;            // [m] a reading point overlaps the map within this
   double min_overlap_ratio = 0.3;             // [-] accepted only with at least this overlap
   double min_hessian_eigenvalue = 0.002;      // [-] eigenvalue of the normalised point-to-plane
@@ -59,8 +59,12 @@ struct IcpParams {
                                               //     unconstrained (prior kept along it)
   double normal_support_m = 0.35;             // [m] spread of the neighbours of a map normal:
                                               //     the eigenvalue floor is (residual RMS / this)^2
-  int max_unconstrained_directions = 1;       // [-] more unconstrained directions is a rejection
-                                              //     (a single wall leaves 3)
+  int max_unconstrained_directions = 5;       // [-] more unconstrained directions is a rejection
+                                              //     (a single wall leaves 3; 6 = none constrained
+                                              //     is always one)
+  double prior_gate_z = 3.09;                 // [-] one-sided normal quantile of the chi-square
+                                              //     bound on the solution's distance from the
+                                              //     prior (3.09: p = 0.999)
   int min_correspondences = 50;               // [-] fewer kept pairs is a rejection
 };
 
@@ -132,7 +136,11 @@ struct RelocalizationParams {
   //     (a row of posts) and nothing is accepted
   double min_overlap_margin = 0.1;
   double distinct_solution_m = 0.5;  // [m] solutions further apart than this are distinct
-  double retry_period_s = 10.0;      // [s] sweep time between two searches while unlocalised
+  // [-] while relocalising (the prior as loose as the pose source's absolute error) a place is
+  //     accepted only if its registration leaves at most this many directions free: a partly
+  //     constrained fit could be any of the places along them
+  int max_unconstrained_directions = 1;
+  double retry_period_s = 10.0;  // [s] sweep time between two searches while unlocalised
   // [s] without an accepted registration for this long the correction is stale (the GPS offset
   //     moved on): searching again; 0 = only until the first registration of a session
   double lost_after_s = 60.0;

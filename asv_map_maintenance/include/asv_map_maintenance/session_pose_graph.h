@@ -31,16 +31,22 @@ namespace asv_map_maintenance {
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 
-struct PoseGraphParams {
-  bool enabled = false;                     // off until the seeds table shows it improves the map
-  double source_translation_sigma_m = 2.0;  // [m] the pose source's absolute error
-  double source_rotation_sigma_rad = 0.05;  // [rad]
-  double walk_translation_m_per_sqrt_s = 0.05;  // [m/sqrt(s)] drift of the pose source's error
+/// The error model of the pose source the sweeps were assembled with (GPS-based): an absolute
+/// error that drifts as a random walk. The prior of every registration and the graph's factors.
+struct PoseSourceParams {
+  double translation_sigma_m = 2.0;             // [m] absolute error against the map
+  double rotation_sigma_rad = 0.05;             // [rad]
+  double walk_translation_m_per_sqrt_s = 0.1;   // [m/sqrt(s)] drift of that error
   double walk_rotation_rad_per_sqrt_s = 0.002;  // [rad/sqrt(s)]
-  double registration_floor_m = 0.05;           // [m] added to a registration's std
-  double registration_floor_rad = 0.002;        // [rad]
-  int sweep_neighbours = 2;     // [-] each sweep is registered to this many before it
-  double outlier_chi2 = 22.46;  // [-] Mahalanobis^2 bound, 6 dof (p = 0.999)
+};
+
+struct PoseGraphParams {
+  bool enabled = false;  // off until the seeds table shows it improves the map
+  PoseSourceParams source;
+  double registration_floor_m = 0.05;     // [m] added to a registration's std
+  double registration_floor_rad = 0.002;  // [rad]
+  int sweep_neighbours = 2;               // [-] each sweep is registered to this many before it
+  double outlier_chi2 = 22.46;            // [-] Mahalanobis^2 bound, 6 dof (p = 0.999)
 };
 
 /// A registration: the correction c of `node` measured (absolute, `from` < 0) or the relative
