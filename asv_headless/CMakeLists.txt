@@ -52,6 +52,10 @@ if(CATKIN_ENABLE_TESTING)
     PROCESS_BAG_EXECUTABLE="$<TARGET_FILE:process_bag>")
   add_dependencies(test_registration_consistency process_bag)
 
+  # Every command-line tool of the stack answers --help (run through rosrun, after the build).
+  catkin_add_gtest(test_cli_help test/test_cli_help.cpp)
+  target_link_libraries(test_cli_help ${GTEST_MAIN_LIBRARIES})
+
   # score_map's scorer on maps cast on the scene's surfaces with a known offset and known states.
   catkin_add_gtest(test_map_truth_score test/test_map_truth_score.cpp)
   target_include_directories(test_map_truth_score PRIVATE src)

@@ -21,15 +21,17 @@
 
 namespace {
 
+// The usage on stdout with status 0 for --help, on stderr with status 2 after an error.
 [[noreturn]] void usage(const std::string& error) {
-  std::cerr
-      << "process_bag: " << error << "\n"
-      << "usage: process_bag --input BAG --output DIR [--config YAML] [--previous-map PCD]\n"
+  std::ostream& out = error.empty() ? std::cout : std::cerr;
+  if (!error.empty()) out << "process_bag: " << error << "\n";
+  out << "usage: process_bag --input BAG --output DIR [--config YAML] [--previous-map PCD]\n"
          "  --config        headless configuration (default: launch_files/config/headless.yaml)\n"
          "  --previous-map  map.pcd of an earlier session to continue (months-apart sessions);\n"
          "                  with map.feedback its sidecar <PCD>.anchor.yaml anchors the map\n"
-         "  --quiet         no progress line\n";
-  std::exit(2);
+         "  --quiet         no progress line\n"
+         "  --help          this text\n";
+  std::exit(error.empty() ? 0 : 2);
 }
 
 }  // namespace
@@ -43,7 +45,9 @@ int main(int argc, char** argv) {
       if (i + 1 >= argc) usage(arg + " needs a value");
       return argv[++i];
     };
-    if (arg == "--input") {
+    if (arg == "--help" || arg == "-h") {
+      usage("");
+    } else if (arg == "--input") {
       options.input_bag = value();
     } else if (arg == "--output") {
       options.output_dir = value();

@@ -8,9 +8,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iomanip>
@@ -230,6 +232,151 @@ std::unique_ptr<PointMap> loadMap(const std::string& path, const MapParams& map_
                    get<double>(row + 40));
   }
   map->rebuildIndex();
+  return map;
+}
+
+namespace {
+
+// The PCD header keys of a foreign cloud (PCL's layout: one row per point, fields in order).
+struct PcdLayout {
+  std::vector<std::string> fields;
+  std::vector<int> sizes, counts;
+  std::vector<char> types;
+  std::size_t points = 0;
+  std::string data;  // ascii | binary | binary_compressed
+  std::size_t data_offset = 0;
+};
+
+std::vector<std::string> words(std::istringstream* in) {
+  std::vector<std::string> out;
+  for (std::string w; *in >> w;) out.push_back(w);
+  return out;
+}
+
+PcdLayout readPcdHeader(const std::string& data, const std::string& where) {
+  PcdLayout l;
+  std::size_t pos = 0;
+  while (pos < data.size()) {
+    const std::size_t eol = data.find('\n', pos);
+    if (eol == std::string::npos) throw MapIoError(where + "truncated header");
+    std::istringstream ls(data.substr(pos, eol - pos));
+    pos = eol + 1;
+    std::string key;
+    ls >> key;
+    if (key.empty() || key[0] == '#') continue;
+    const std::vector<std::string> v = words(&ls);
+    if (key == "FIELDS") {
+      l.fields = v;
+    } else if (key == "SIZE" || key == "COUNT") {
+      for (const std::string& w : v)
+        (key == "SIZE" ? l.sizes : l.counts).push_back(std::atoi(w.c_str()));
+    } else if (key == "TYPE") {
+      for (const std::string& w : v) l.types.push_back(w.empty() ? '?' : w[0]);
+    } else if (key == "POINTS" && !v.empty()) {
+      l.points = static_cast<std::size_t>(std::strtoull(v[0].c_str(), nullptr, 10));
+    } else if (key == "DATA") {
+      l.data = v.empty() ? "" : v[0];
+      l.data_offset = pos;
+      break;
+    }
+  }
+  if (l.data.empty()) throw MapIoError(where + "no DATA line: not a PCD file");
+  if (l.counts.empty()) l.counts.assign(l.fields.size(), 1);
+  if (l.fields.empty() || l.sizes.size() != l.fields.size() || l.types.size() != l.fields.size() ||
+      l.counts.size() != l.fields.size()) {
+    throw MapIoError(where + "FIELDS, SIZE, TYPE and COUNT do not describe the same fields");
+  }
+  if (l.data != "ascii" && l.data != "binary") {
+    throw MapIoError(where + "DATA " + l.data +
+                     " is not supported: save the cloud as binary or ascii (PCL's "
+                     "pcl_convert_pcd_ascii_binary)");
+  }
+  return l;
+}
+
+}  // namespace
+
+bool isForeignPointCloud(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw MapIoError("cannot open map file " + path);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("# asv_map_format", 0) == 0) return false;
+    if (line.rfind("DATA", 0) == 0) return true;
+  }
+  return false;  // no DATA line: not a PCD at all, loadMap says so
+}
+
+std::unique_ptr<PointMap> importPointCloud(const std::string& path, const MapParams& map_params,
+                                           const MapFilterParams& filter_params,
+                                           const MapMetadata& metadata, double prior_dynamic,
+                                           std::size_t* skipped) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw MapIoError("cannot open point cloud " + path);
+  const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string where = "point cloud " + path + ": ";
+  const PcdLayout l = readPcdHeader(data, where);
+  // Offsets (bytes, binary) and columns (ascii) of x, y, z.
+  int column[3] = {-1, -1, -1};
+  std::size_t offset[3] = {0, 0, 0};
+  int bytes[3] = {4, 4, 4};
+  std::size_t row_bytes = 0, row_columns = 0;
+  for (std::size_t f = 0; f < l.fields.size(); ++f) {
+    const int axis = l.fields[f] == "x" ? 0 : l.fields[f] == "y" ? 1 : l.fields[f] == "z" ? 2 : -1;
+    if (axis >= 0) {
+      if (l.types[f] != 'F' || (l.sizes[f] != 4 && l.sizes[f] != 8) || l.counts[f] != 1)
+        throw MapIoError(where + "field " + l.fields[f] + " is not one float of 4 or 8 bytes");
+      column[axis] = static_cast<int>(row_columns);
+      offset[axis] = row_bytes;
+      bytes[axis] = l.sizes[f];
+    }
+    row_bytes += static_cast<std::size_t>(l.sizes[f]) * static_cast<std::size_t>(l.counts[f]);
+    row_columns += static_cast<std::size_t>(l.counts[f]);
+  }
+  if (column[0] < 0 || column[1] < 0 || column[2] < 0)
+    throw MapIoError(where + "needs the fields x y z");
+  std::vector<Eigen::Vector3f> points;
+  std::size_t non_finite = 0;
+  const auto keep = [&](const Eigen::Vector3d& p) {
+    if (p.allFinite())
+      points.push_back(p.cast<float>());
+    else
+      ++non_finite;
+  };
+  if (l.data == "binary") {
+    if (row_bytes == 0 || (data.size() - l.data_offset) / row_bytes < l.points)
+      throw MapIoError(where + "truncated: " + std::to_string(l.points) + " points announced");
+    for (std::size_t k = 0; k < l.points; ++k) {
+      const char* row = data.data() + l.data_offset + k * row_bytes;
+      Eigen::Vector3d p;
+      for (int a = 0; a < 3; ++a)
+        p[a] = bytes[a] == 4 ? get<float>(row + offset[a]) : get<double>(row + offset[a]);
+      keep(p);
+    }
+  } else {
+    std::istringstream rows(data.substr(l.data_offset));
+    std::string line;
+    for (std::size_t k = 0; k < l.points; ++k) {
+      if (!std::getline(rows, line))
+        throw MapIoError(where + "truncated: " + std::to_string(k) + " of " +
+                         std::to_string(l.points) + " points");
+      std::istringstream cells(line);
+      const std::vector<std::string> v = words(&cells);
+      if (v.size() != row_columns)
+        throw MapIoError(where + "point " + std::to_string(k) + " has " + std::to_string(v.size()) +
+                         " values, the header " + std::to_string(row_columns));
+      Eigen::Vector3d p;
+      for (int a = 0; a < 3; ++a)
+        p[a] = std::strtod(v[static_cast<std::size_t>(column[a])].c_str(), nullptr);
+      keep(p);
+    }
+  }
+  if (points.empty()) throw MapIoError(where + "no point with finite x y z");
+  auto map = std::unique_ptr<PointMap>(new PointMap(map_params, filter_params));
+  map->metadata() = metadata;
+  map->metadata().sessions_seen = 1;  // whoever made it: one earlier view of the place
+  map->addPoints(points, 0.0, prior_dynamic);
+  map->rebuildIndex();
+  if (skipped) *skipped = non_finite;
   return map;
 }
 

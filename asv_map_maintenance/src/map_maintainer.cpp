@@ -78,6 +78,14 @@ void MapMaintainer::correctPose(const Eigen::Isometry3d& pose,
   if (!pose.matrix().allFinite() || !prior_pose.matrix().allFinite()) {
     throw std::invalid_argument("correctPose: non-finite pose");
   }
+  // A rotation from a non-unit quaternion scales: every later sweep would be stretched by it.
+  for (const Eigen::Isometry3d* T : {&pose, &prior_pose}) {
+    const Eigen::Matrix3d R = T->linear();
+    if (!(R * R.transpose()).isApprox(Eigen::Matrix3d::Identity(), 1e-6) || R.determinant() < 0.0) {
+      throw std::invalid_argument(
+          "correctPose: the rotation is not orthonormal (a quaternion that is not of unit norm?)");
+    }
+  }
   correction_ = pose * prior_pose.inverse();
 }
 
@@ -87,8 +95,13 @@ void MapMaintainer::saveMap(const std::string& path) const {
 
 void MapMaintainer::loadMap(const std::string& path) {
   const MapMetadata expected = metadataFromParams(params_.frame);
+  // A user's own cloud (PCL, a survey) carries no frame or datum: it is taken to be in the
+  // configured ones, every point unknown until this session sees it.
   std::unique_ptr<PointMap> loaded =
-      asv_map_maintenance::loadMap(path, params_.map, params_.map_filters, &expected);
+      isForeignPointCloud(path)
+          ? importPointCloud(path, params_.map, params_.map_filters, expected,
+                             params_.dynamic.prior_dynamic)
+          : asv_map_maintenance::loadMap(path, params_.map, params_.map_filters, &expected);
   map_ = std::move(loaded);
   session_counted_ = false;
   last_stamp_s_ = -1e300;  // a new session may replay older recordings
@@ -327,7 +340,9 @@ SweepOutcome MapMaintainer::processSweepOnline(Sweep sweep, const Eigen::Isometr
   out.corrected_pose = correction_ * prior_pose;
   // The registration covariance is about the prior base_link position (guess applied).
 
-  if (mode_ == Mode::kMapping) {
+  out.inserted =
+      out.registration.unconstrained_directions <= params_.map.insert_max_unconstrained_directions;
+  if (mode_ == Mode::kMapping && out.inserted) {
     transformSweep(correction_, &sweep);
     insertSweep(&sweep, &out);
   }

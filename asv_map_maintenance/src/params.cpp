@@ -76,6 +76,8 @@ MapMaintenanceParams readParams(asv_common::StrictConfig* c, const std::string& 
   m.max_points = c->getInt(k("map.max_points"), 1000, 200000000);
   m.bootstrap_points = c->getInt(k("map.bootstrap_points"), 0, 100000000);
   m.extend_unexplored = c->getBool(k("map.extend_unexplored"));
+  m.insert_max_unconstrained_directions =
+      c->getInt(k("map.insert_max_unconstrained_directions"), 0, 5);
   m.rebuild_fraction = c->getDouble(k("map.rebuild_fraction"), 0.0, 10.0);
   m.static_probability_threshold = c->getDouble(k("map.static_probability_threshold"), 0.0, 1.0);
   m.dynamic_probability_threshold = c->getDouble(k("map.dynamic_probability_threshold"), 0.0, 1.0);

@@ -141,6 +141,11 @@ TEST(MapMaintainer, CorrectPoseSeedsTheNextRegistration) {
   SweepOutcome out = mm.processSweep(assembledSweep(truth, prior, 2.0, 2), prior);
   EXPECT_FALSE(out.registration.accepted);
   EXPECT_TRUE(out.corrected_pose.isApprox(prior));  // prior kept
+  // A pose whose rotation came from a quaternion of norm sqrt(2) is refused; the correction stays.
+  Eigen::Isometry3d stretched = pose(0.0, {1.3, 0.0, 0.0});
+  stretched.linear() = Eigen::Quaterniond(1.0, 1.0, 0.0, 0.0).toRotationMatrix();
+  EXPECT_THROW(mm.correctPose(stretched, prior), std::invalid_argument);
+  EXPECT_TRUE(mm.correction().isApprox(I));
   // ...until an operator tells where the boat is (to 0.3 m).
   mm.correctPose(pose(0.0, {1.3, 0.0, 0.0}), prior);
   out = mm.processSweep(assembledSweep(truth, prior, 3.0, 3), prior);

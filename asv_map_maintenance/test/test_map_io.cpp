@@ -232,3 +232,71 @@ TEST(MapIo, PointCountThatWrapsTheSizeIsRefused) {
   }
   EXPECT_THROW(loadMap(path, MapParams(), MapFilterParams(), nullptr), MapIoError);
 }
+
+// A user's own prior map: PCL writes x y z (often with intensity or rgb, NaN rows in organised
+// clouds), ascii or binary. It is imported in the configured frame, every point unknown.
+TEST(MapIo, ForeignXyzCloudsAreImportedAsUnknownPoints) {
+  MapMaintenanceParams p;
+  // A 10 m x 10 m wall at x = 5 sampled every 0.2 m (thinning at 0.1 m keeps every point).
+  std::vector<Eigen::Vector3f> wall;
+  for (int i = 0; i < 50; ++i)
+    for (int j = 0; j < 50; ++j) wall.emplace_back(5.f, -5.f + 0.2f * i, 0.2f * j);
+  const std::string ascii = tempPath("foreign_ascii.pcd");
+  {
+    std::ofstream out(ascii);
+    out << "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\n"
+        << "TYPE F F F\nCOUNT 1 1 1\nWIDTH " << wall.size() + 1 << "\nHEIGHT 1\n"
+        << "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << wall.size() + 1 << "\nDATA ascii\n";
+    for (const auto& q : wall) out << q.x() << ' ' << q.y() << ' ' << q.z() << '\n';
+    out << "nan nan nan\n";
+  }
+  const std::string binary = tempPath("foreign_binary.pcd");
+  {
+    std::string body =
+        "VERSION 0.7\nFIELDS x y z intensity\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\n"
+        "WIDTH " +
+        std::to_string(wall.size()) + "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " +
+        std::to_string(wall.size()) + "\nDATA binary\n";
+    for (const auto& q : wall) {
+      const float row[4] = {q.x(), q.y(), q.z(), 100.f};
+      body.append(reinterpret_cast<const char*>(row), sizeof(row));
+    }
+    std::ofstream(binary, std::ios::binary) << body;
+  }
+  for (const std::string& path : {ascii, binary}) {
+    ASSERT_TRUE(isForeignPointCloud(path));
+    MapMaintainer mm(p);
+    ASSERT_NO_THROW(mm.loadMap(path)) << path;
+    const PointMap& map = mm.map();
+    EXPECT_EQ(map.size(), wall.size()) << path;
+    EXPECT_EQ(map.metadata().frame_id, p.frame.frame_id);
+    EXPECT_EQ(map.metadata().sessions_seen, 1u);
+    EXPECT_TRUE(mm.relocalizing());  // another session's map: the place must be found first
+    for (std::size_t i = 0; i < map.size(); ++i) {
+      ASSERT_FLOAT_EQ(map.pDynamic()[i], static_cast<float>(p.dynamic.prior_dynamic));
+      ASSERT_NEAR(map.positions()[i].x(), 5.f, 1e-6f);
+      ASSERT_NEAR(std::abs(map.normals()[i].x()), 1.f, 1e-3f);  // the wall's normal
+    }
+  }
+  // A map written by saveMap is not foreign; compressed or xyz-less clouds are refused by name.
+  const std::string own = tempPath("own.pcd");
+  saveMap(randomMap(10, p), own);
+  EXPECT_FALSE(isForeignPointCloud(own));
+  const std::string compressed = tempPath("foreign_compressed.pcd");
+  std::ofstream(compressed) << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+                               "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA binary_compressed\n";
+  const std::string no_z = tempPath("foreign_no_z.pcd");
+  std::ofstream(no_z) << "VERSION 0.7\nFIELDS x y\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\n"
+                         "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2\n";
+  const MapMetadata md;
+  for (const auto& bad : {std::make_pair(compressed, std::string("binary_compressed")),
+                          std::make_pair(no_z, std::string("x y z"))}) {
+    try {
+      importPointCloud(bad.first, p.map, p.map_filters, md, 0.5);
+      ADD_FAILURE() << bad.first << " was imported";
+    } catch (const MapIoError& e) {
+      EXPECT_NE(std::string(e.what()).find(bad.second), std::string::npos) << e.what();
+    }
+  }
+  for (const std::string& path : {ascii, binary, own, compressed, no_z}) std::remove(path.c_str());
+}

@@ -47,13 +47,15 @@ struct Arguments {
   Eigen::Vector3d gps_lever_arm = Eigen::Vector3d::Zero();  // [m] antenna in base_link
 };
 
+// The usage on stdout with status 0 for --help, on stderr with status 2 after an error.
 [[noreturn]] void usage(const std::string& error) {
-  std::cerr << "evaluate: " << error << "\n"
-            << "usage: evaluate --output DIR BAG [BAG ...] [--filters ic,mb3d,mbcf]\n"
-               "         [--truth odometry|prism] [--prism-lever-arm X Y Z]\n"
-               "         [--prism-attitude-from FILTER] [--datum LAT LON ALT]\n"
-               "         [--discontinuity-period S] [--gps-lever-arm X Y Z]\n";
-  std::exit(2);
+  std::ostream& out = error.empty() ? std::cout : std::cerr;
+  if (!error.empty()) out << "evaluate: " << error << "\n";
+  out << "usage: evaluate --output DIR BAG [BAG ...] [--filters ic,mb3d,mbcf]\n"
+         "         [--truth odometry|prism] [--prism-lever-arm X Y Z]\n"
+         "         [--prism-attitude-from FILTER] [--datum LAT LON ALT]\n"
+         "         [--discontinuity-period S] [--gps-lever-arm X Y Z] [--help]\n";
+  std::exit(error.empty() ? 0 : 2);
 }
 
 double number(const std::string& text, const std::string& option) {
@@ -71,7 +73,9 @@ Arguments parse(int argc, char** argv) {
     auto next = [&](int count) {
       if (i + count >= argc) usage(arg + " needs " + std::to_string(count) + " value(s)");
     };
-    if (arg == "--output") {
+    if (arg == "--help" || arg == "-h") {
+      usage("");
+    } else if (arg == "--output") {
       next(1);
       a.output = argv[++i];
     } else if (arg == "--filters") {

@@ -18,9 +18,18 @@
 
 using namespace asv_laser_assembler;  // NOLINT: small command
 
+namespace {
+const char* const kUsage =
+    "usage: assemble_bag --bag IN.bag --config assembler.yaml --pose SOURCE\n"
+    "                    (--pcd-dir DIR | --ply-dir DIR | --out-bag OUT.bag)\n"
+    "                    [--scan-topic TOPIC] [--encoder-topic TOPIC]\n"
+    "  --pose  odom:/mbcf/odometry (an Odometry topic; ':flat' keeps only the yaw) or tf\n"
+    "  --help  this text\n";
+}  // namespace
+
 int main(int argc, char** argv) {
   try {
-    const Arguments args(argc, argv, {});
+    const Arguments args(argc, argv, {}, kUsage);
     ros::Time::init();
     BagAssemblyOptions options;
     options.bag_path = args.require("--bag");
@@ -64,7 +73,7 @@ int main(int argc, char** argv) {
                 summarise(counters).c_str());
     return 0;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "assemble_bag: %s\n", e.what());
+    std::fprintf(stderr, "assemble_bag: %s\n%s", e.what(), kUsage);
     return 1;
   }
 }

@@ -1,6 +1,8 @@
 // Small helpers shared by the headless commands (argument parsing, config loading).
 #pragma once
 
+#include <cstdlib>
+#include <iostream>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -12,9 +14,17 @@
 namespace asv_laser_assembler {
 
 /// "--key value" pairs; repeated keys keep every value; "--flag" without value maps to "".
+/// --help (or -h) anywhere prints `usage` on stdout and exits with status 0.
 class Arguments {
  public:
-  Arguments(int argc, char** argv, const std::vector<std::string>& flags) {
+  Arguments(int argc, char** argv, const std::vector<std::string>& flags,
+            const std::string& usage) {
+    for (int i = 1; i < argc; ++i) {
+      if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
+        std::cout << usage;
+        std::exit(0);
+      }
+    }
     for (int i = 1; i < argc; ++i) {
       const std::string key = argv[i];
       if (key.rfind("--", 0) != 0) throw std::invalid_argument("unexpected argument '" + key + "'");

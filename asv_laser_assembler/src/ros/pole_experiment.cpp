@@ -69,9 +69,19 @@ std::string executableDir() {
 
 }  // namespace
 
+namespace {
+const char* const kUsage =
+    "usage: pole_experiment --bag IN.bag --config assembler.yaml --min-intensity I\n"
+    "         --source NAME=odom:TOPIC[:flat] [--source ...] --out-dir DIR [--plot]\n"
+    "         [--region x0,y0,z0,x1,y1,z1] [--prism-topic TOPIC [--prism-frame FRAME]]\n"
+    "         [--baseline NAME [--max-rms-ratio R] [--max-median-inclination-deg D]\n"
+    "          [--min-sweeps N]] [--min-points N] [--scan-topic TOPIC] [--encoder-topic TOPIC]\n"
+    "  --help  this text (asv_laser_assembler/README.md explains each option)\n";
+}  // namespace
+
 int main(int argc, char** argv) {
   try {
-    const Arguments args(argc, argv, {"--plot"});
+    const Arguments args(argc, argv, {"--plot"}, kUsage);
     ros::Time::init();
     BagAssemblyOptions base;
     base.bag_path = args.require("--bag");
@@ -152,7 +162,7 @@ int main(int argc, char** argv) {
     }
     return status;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "pole_experiment: %s\n", e.what());
+    std::fprintf(stderr, "pole_experiment: %s\n%s", e.what(), kUsage);
     return 1;
   }
 }

@@ -33,6 +33,21 @@ std::unique_ptr<PointMap> loadMap(const std::string& path, const MapParams& map_
                                   const MapFilterParams& filter_params,
                                   const MapMetadata* expected = nullptr);
 
+/// True when `path` is a PCD file but not one written by saveMap (no "# asv_map_format" line
+/// before its DATA line): a user's own cloud, for importPointCloud. Throws MapIoError when the
+/// file cannot be read.
+bool isForeignPointCloud(const std::string& path);
+
+/// Reads any PCD with float fields x y z (DATA ascii or binary; other fields ignored; points with
+/// a non-finite coordinate, as in organised clouds, skipped and counted in `skipped`) into a new
+/// map with the given metadata: each point P(dynamic) = `prior_dynamic` (unknown), normals
+/// computed, thinned to new_point_distance_m as sweeps are. Throws MapIoError naming the problem
+/// (binary_compressed, missing or non-float x y z, truncated data, no finite point).
+std::unique_ptr<PointMap> importPointCloud(const std::string& path, const MapParams& map_params,
+                                           const MapFilterParams& filter_params,
+                                           const MapMetadata& metadata, double prior_dynamic,
+                                           std::size_t* skipped = nullptr);
+
 /// Writes `text` to `path` atomically (temp + fsync + rename). Throws MapIoError.
 void writeFileAtomically(const std::string& path, const std::string& text);
 

@@ -34,7 +34,10 @@ struct SweepOutcome {
   AddPointsResult added;
   bool index_rebuilt = false;
   bool extended_unregistered = false;  // rejected for low overlap, merged at the prior pose
-  std::size_t no_return_rays = 0;      // rays without return used by the dynamic update
+  /// Accepted and free along at most map.insert_max_unconstrained_directions: its points entered
+  /// the map (mapping mode); accepted but not inserted: it corrected the pose only.
+  bool inserted = false;
+  std::size_t no_return_rays = 0;  // rays without return used by the dynamic update
   bool relocalized = false;  // accepted by the search over shifted priors (RelocalizationParams)
   /// Pose of base_link in map: registration correction applied to the prior (prior if rejected).
   Eigen::Isometry3d corrected_pose = Eigen::Isometry3d::Identity();
@@ -83,8 +86,10 @@ class MapMaintainer {
   /// Atomic save; the map file and the in-memory map stay consistent (throws MapIoError).
   void saveMap(const std::string& path) const;
   /// Replaces the map only if the file is valid and of this frame/datum (throws MapIoError and
-  /// leaves the current map untouched otherwise). The loaded map counts one more session, and
-  /// until a sweep registers against it the prior may be metres off: see RelocalizationParams.
+  /// leaves the current map untouched otherwise). A PCD not written by saveMap (x y z from PCL or
+  /// a survey) is imported (importPointCloud) as in this frame and datum, every point unknown. The
+  /// loaded map counts one more session, and until a sweep registers against it the prior may be
+  /// metres off: see RelocalizationParams.
   void loadMap(const std::string& path);
   /// No sweep of this session has registered against a map from an earlier one yet.
   bool relocalizing() const { return !localized_; }

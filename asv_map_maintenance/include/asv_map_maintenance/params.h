@@ -87,15 +87,19 @@ struct DynamicParams {
 
 /// Map bookkeeping.
 struct MapParams {
-  double new_point_distance_m = 0.1;          // [m] reading points farther from the map are added
-  bool extend_unexplored = true;              // a sweep rejected only for low overlap (unmapped
-                                              //     shore) is merged at the prior pose
-  std::int64_t bootstrap_points = 2000;       // [-] while the map is smaller, sweeps are merged at
-                                              //     the prior pose (too little to register against)
-  std::int64_t max_points = 5000000;          // [-] points beyond this are refused (counted)
-  double rebuild_fraction = 0.1;              // [-] rebuild the search structure when the points
-                                              //     added since the last build exceed this fraction
-  double static_probability_threshold = 0.4;  // [-] static: P(dynamic) below this
+  double new_point_distance_m = 0.1;     // [m] reading points farther from the map are added
+  bool extend_unexplored = true;         // a sweep rejected only for low overlap (unmapped
+                                         //     shore) is merged at the prior pose
+  std::int64_t bootstrap_points = 2000;  // [-] while the map is smaller, sweeps are merged at
+                                         //     the prior pose (too little to register against)
+  std::int64_t max_points = 5000000;     // [-] points beyond this are refused (counted)
+  int insert_max_unconstrained_directions = 5;  // [-] an accepted sweep leaving more directions
+                                                //     free corrects the pose only: its points,
+                                                //     known along them only as well as the
+                                                //     prior, neither update P(dynamic) nor enter
+  double rebuild_fraction = 0.1;                // [-] rebuild the search structure when the points
+                                  //     added since the last build exceed this fraction
+  double static_probability_threshold = 0.4;   // [-] static: P(dynamic) below this
   double dynamic_probability_threshold = 0.6;  // [-] dynamic: P(dynamic) at or above this;
                                                //     between the two (the prior): unknown
   double change_voxel_m = 0.5;                 // [m] voxel of the session change report

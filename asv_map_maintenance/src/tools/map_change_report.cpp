@@ -13,8 +13,13 @@
 
 int main(int argc, char** argv) {
   using namespace asv_map_maintenance;
+  const char* const usage = "usage: %s BEFORE.pcd AFTER.pcd REPORT.yaml [CONFIG.yaml]\n";
+  if (argc == 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
+    std::printf(usage, argv[0]);
+    return 0;
+  }
   if (argc != 4 && argc != 5) {
-    std::fprintf(stderr, "usage: %s BEFORE.pcd AFTER.pcd REPORT.yaml [CONFIG.yaml]\n", argv[0]);
+    std::fprintf(stderr, usage, argv[0]);
     return 2;
   }
   try {

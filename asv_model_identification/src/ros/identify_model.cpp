@@ -18,10 +18,11 @@
 
 namespace {
 
-void usage() {
-  std::cerr << "usage: identify_model --bag <bag> --output <model.yaml> [--source truth|sensors]\n"
-               "         [--window s] [--stride s] [--config identification.yaml]\n"
-               "         [--base-config mb3d.yaml] [--full-config-output mb3d_identified.yaml]\n";
+// On stdout for --help, on stderr after an error.
+void usage(std::ostream& out = std::cerr) {
+  out << "usage: identify_model --bag <bag> --output <model.yaml> [--source truth|sensors]\n"
+         "         [--window s] [--stride s] [--config identification.yaml]\n"
+         "         [--base-config mb3d.yaml] [--full-config-output mb3d_identified.yaml]\n";
 }
 
 double parsePositive(const std::string& flag, const std::string& text) {
@@ -45,7 +46,7 @@ int main(int argc, char** argv) {
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
       if (a == "--help" || a == "-h") {
-        usage();
+        usage(std::cout);
         return 0;
       }
       if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");

@@ -16,11 +16,13 @@
 
 namespace {
 
+// The usage on stdout with status 0 for --help, on stderr with status 2 after a problem.
 int usage(const std::string& problem) {
-  std::cerr << "simulate_mission: " << problem << "\n"
-            << "usage: simulate_mission --scenario <yaml> --output <bag> [--seed N] "
-               "[--duration seconds] [--session label] [--start-epoch YYYY-MM-DDTHH:MM:SSZ]\n";
-  return 2;
+  std::ostream& out = problem.empty() ? std::cout : std::cerr;
+  if (!problem.empty()) out << "simulate_mission: " << problem << "\n";
+  out << "usage: simulate_mission --scenario <yaml> --output <bag> [--seed N] "
+         "[--duration seconds] [--session label] [--start-epoch YYYY-MM-DDTHH:MM:SSZ]\n";
+  return problem.empty() ? 0 : 2;
 }
 
 bool parseNumber(const std::string& text, double* value) {
@@ -36,6 +38,7 @@ int main(int argc, char** argv) {
   double seed = -1.0, duration_s = -1.0;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
+    if (arg == "--help" || arg == "-h") return usage("");
     if (i + 1 >= argc) return usage("missing value after " + arg);
     const std::string value = argv[++i];
     if (arg == "--scenario") {
