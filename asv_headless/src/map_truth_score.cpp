@@ -113,18 +113,24 @@ double unsignedDistance(const SceneChain& chain, const Eigen::Vector3d& p) {
 
 // The map frame's offset from the scene's: Gauss-Newton on the point-to-surface distances of the
 // points labelled static, over a shrinking labelling distance (metres of offset first, then the
-// tolerance, so that neighbouring surfaces cannot capture each other's points).
+// tolerance, so that neighbouring surfaces cannot capture each other's points). Each object
+// weighs the same: the sloped bank, most of the points, is ambiguous along its slope and along
+// the shore, and the boathouse, the trees and the pole pin those directions.
 Eigen::Vector3d estimateOffset(const SceneChain& chain, const std::vector<Eigen::Vector3f>& pos,
                                const TruthScoreParams& params) {
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();
   const std::size_t stride =
       std::max<std::size_t>(1, pos.size() / std::max<std::size_t>(1, params.alignment_points));
   const double h = 1e-4;  // [m] central differences of the distance field
-  for (int it = 0; it < 30; ++it) {
-    const double tolerance =
-        std::max(params.surface_tolerance_m, params.alignment_start_m * std::pow(0.7, it));
-    Eigen::Matrix3d H = 1e-9 * Eigen::Matrix3d::Identity();
+  struct Normal {
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
     Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    std::size_t n = 0;
+  };
+  for (int it = 0; it < 40; ++it) {
+    const double tolerance =
+        std::max(params.surface_tolerance_m, params.alignment_start_m * std::pow(0.75, it));
+    std::map<std::string, Normal> per_object;
     std::size_t used = 0;
     for (std::size_t i = 0; i < pos.size(); i += stride) {
       const Eigen::Vector3d p = pos[i].cast<double>() - offset;
@@ -136,11 +142,19 @@ Eigen::Vector3d estimateOffset(const SceneChain& chain, const std::vector<Eigen:
         grad(a) = (unsignedDistance(chain, p + step) - unsignedDistance(chain, p - step)) / (2 * h);
       }
       // d(p - offset) decreases along +grad of the offset: step = H^-1 sum(g d).
-      H += grad * grad.transpose();
-      b += grad * label.distance_m;
+      Normal& o = per_object[label.object];
+      o.H += grad * grad.transpose();
+      o.b += grad * label.distance_m;
+      ++o.n;
       ++used;
     }
     if (used < 10) break;
+    Eigen::Matrix3d H = 1e-9 * Eigen::Matrix3d::Identity();
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    for (const auto& o : per_object) {
+      H += o.second.H / static_cast<double>(o.second.n);
+      b += o.second.b / static_cast<double>(o.second.n);
+    }
     const Eigen::Vector3d step = H.ldlt().solve(b);
     if (!step.allFinite()) break;
     offset += step;

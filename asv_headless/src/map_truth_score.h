@@ -24,7 +24,8 @@ namespace asv_headless {
 
 struct TruthScoreParams {
   double surface_tolerance_m = 0.3;      // [m] a map point this close to a true surface lies on it
-  double alignment_start_m = 1.5;        // [m] first labelling distance of the map-offset estimate
+  double alignment_start_m = 6.0;        // [m] first labelling distance of the map-offset estimate
+                                         //     (GPS offsets of a session reach 4-5 m)
   std::size_t alignment_points = 60000;  // [-] points used to estimate the offset (evenly spaced)
 };
 

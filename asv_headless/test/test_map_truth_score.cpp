@@ -102,6 +102,21 @@ TEST(MapTruthScore, FindsTheOffsetAndCountsStatesPerTruthClass) {
   EXPECT_LT(score.boathouseRmsM(), 0.01);  // exact returns: walls of no thickness
 }
 
+// A session's GPS error at the map's start can be metres, across the shore: along the bank's
+// slope a y offset looks like a z offset on most points, and only the structures tell them apart.
+TEST(MapTruthScore, FindsAMetresLargeOffsetAcrossTheShore) {
+  for (const Eigen::Vector3d& offset :
+       {Eigen::Vector3d(0.4, 3.5, -0.2), Eigen::Vector3d(-1.8, -1.7, -1.2)}) {
+    const CastMap map = castOctober(offset);
+    const std::vector<PointState> states(map.positions.size(), PointState::kStatic);
+    const ah::MapTruthScore score =
+        ah::scoreMapAgainstScenes(map.positions, states, {"october"}, ah::TruthScoreParams());
+    EXPECT_LT((score.map_offset_m - offset).norm(), 0.05)
+        << "found " << score.map_offset_m.transpose() << " for " << offset.transpose();
+    EXPECT_LT(score.no_surface_points, map.positions.size() / 100);
+  }
+}
+
 TEST(MapTruthScore, OneSessionHasNoChangeAndBadInputIsRefused) {
   const CastMap map = castOctober(Eigen::Vector3d::Zero());
   const std::vector<PointState> states(map.positions.size(), PointState::kStatic);

@@ -290,9 +290,9 @@ TEST_F(RegistrationConsistency, RegisteredMapWallsTighterAndRelativePoseErrorLow
   const double wall_rms_estimator = std::sqrt(sq_estimator / n_estimator);
   std::printf("boathouse walls: RMS registered %.3f m, estimator only %.3f m (%.1fx)\n",
               wall_rms_registered, wall_rms_estimator, wall_rms_estimator / wall_rms_registered);
-  // 2.1-2.2x since partly constrained sweeps are accepted (prior kept along their free
-  // directions) and enter the map: thicker walls on this one pass (3.5x before), but on the
-  // seeds table far fewer registrations off and a thinner boathouse (docs/results.md).
+  // 2.2x since each registration is weighed against the pose source's prior (pose_source: the
+  // fusion takes a part of a correction the walk calls unlikely) instead of taken whole (3.5x
+  // then); on the seeds table that trade gives far fewer registrations off (docs/results.md).
   EXPECT_LE(2.0 * wall_rms_registered, wall_rms_estimator);
 
   // ---- Relative pose error over 10 s windows, registered vs estimator at the same stamps.

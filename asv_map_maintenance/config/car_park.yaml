@@ -71,7 +71,7 @@ map:
   max_points: 5000000           # [-] map size bound, further points are refused (counted); default 5000000
   bootstrap_points: 2000        # [-] while the map is smaller, sweeps are merged at the prior pose; default 2000
   extend_unexplored: true       # [-] a sweep rejected only for too little overlap (it sees unmapped shore) is merged at the prior pose, so the map follows the boat; default true
-  insert_max_unconstrained_directions: 5  # [-] an accepted sweep leaving more directions free corrects the pose only (its points are known along them only as well as the prior): no P(dynamic) update, no new points; default 5 (every accepted sweep enters)
+  insert_max_unconstrained_directions: 1  # [-] an accepted sweep leaving more directions free corrects the pose only (its points are known along them only as well as the prior): no P(dynamic) update, no new points; default 1 (on the seeds table: half the no-surface share of inserting every accepted sweep, SA 94.7 against 91.4 % median, but 32 against 11 % of the static points unknown)
   rebuild_fraction: 0.1         # [-] rebuild the k-d tree when added points exceed this fraction; default 0.1
   # Three states: static below the first, dynamic at or above the second, unknown between (the
   # band must hold dynamic.prior_dynamic: a point not re-observed is unknown, never change). From

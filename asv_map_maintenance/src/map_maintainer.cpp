@@ -117,13 +117,15 @@ void MapMaintainer::loadMap(const std::string& path) {
 
 bool MapMaintainer::relocalize(const std::vector<Eigen::Vector3f>& points,
                                const Eigen::Isometry3d& guess, const Eigen::Isometry3d& prior_pose,
-                               RegistrationResult* found, std::string* why) {
+                               const RegistrationResult& from_prior, RegistrationResult* found,
+                               std::string* why) {
   const RelocalizationParams& r = params_.relocalization;
   const int steps = static_cast<int>(std::floor(r.search_radius_m / r.grid_step_m + 1e-9));
   // Every tried place: an accepted one must also fit better than all the others, including those
   // rejected (a place that fits best but is unconstrained, next to an alias that passes).
   std::vector<RegistrationResult, Eigen::aligned_allocator<RegistrationResult>> tried_results;
-  std::size_t tried = 0;
+  tried_results.push_back(from_prior);  // the unshifted prior, registered already
+  std::size_t tried = 1;
   for (int i = -steps; i <= steps; ++i) {
     for (int j = -steps; j <= steps; ++j) {
       const Eigen::Vector3d shift(i * r.grid_step_m, j * r.grid_step_m, 0.0);
@@ -137,8 +139,10 @@ bool MapMaintainer::relocalize(const std::vector<Eigen::Vector3f>& points,
                                                   registrationPrior(0.0, about_m, true), about_m));
     }
   }
+  // Where ICP itself took base_link (before the fusion with the prior, which differs between
+  // the tried places only through their starts): places are compared by it.
   const auto place = [&](const RegistrationResult& x) {
-    return Eigen::Vector3d((x.transform * prior_pose).translation());
+    return Eigen::Vector3d((x.solution * prior_pose).translation());
   };
   std::size_t best = tried_results.size();
   for (std::size_t k = 0; k < tried_results.size(); ++k) {
@@ -160,18 +164,20 @@ bool MapMaintainer::relocalize(const std::vector<Eigen::Vector3f>& points,
   const RegistrationResult& chosen = tried_results[best];
   for (const RegistrationResult& other : tried_results) {
     // ICP's solution even when rejected (`solution`), the place it slid to from its shift.
-    const Eigen::Vector3d other_place((other.solution * prior_pose).translation());
-    const double apart_m = (other_place - place(chosen)).norm();
+    const double apart_m = (place(other) - place(chosen)).norm();
     if (apart_m <= r.distinct_solution_m) continue;  // the same place, reached from another shift
-    // A rejected place (ill-conditioned, unconverged) competes only when it fits about as well:
-    // its solution along the directions it cannot pin is arbitrary, so many such places fit the
-    // bank of a shore alike, a little worse than the place the boathouse pins.
-    const double margin = other.accepted ? r.min_overlap_margin : 0.25 * r.min_overlap_margin;
+    // A place that is not pinned (rejected, unconverged, or accepted with free directions)
+    // competes only when it fits about as well: its solution along the directions it cannot pin
+    // is arbitrary, so many such places fit the bank of a shore alike, a little worse than the
+    // place the boathouse pins.
+    const bool pinned =
+        other.accepted && other.unconstrained_directions <= r.max_unconstrained_directions;
+    const double margin = pinned ? r.min_overlap_margin : 0.25 * r.min_overlap_margin;
     if (other.overlap_ratio > chosen.overlap_ratio - margin) {
       ++counters_.relocalizations_ambiguous;
       *why = "ambiguous: places " + std::to_string(apart_m) + " m apart fit with overlap " +
              std::to_string(chosen.overlap_ratio) + " and " + std::to_string(other.overlap_ratio) +
-             (other.accepted ? "" : " (rejected there)");
+             (pinned ? "" : " (not pinned there)");
       return false;
     }
   }
@@ -291,29 +297,37 @@ SweepOutcome MapMaintainer::processSweepOnline(Sweep sweep, const Eigen::Isometr
   const bool searching = !localized_ || stale;
   out.registration = icp_.registerPoints(
       sweep.points, *map_, guess, registrationPrior(sweep.stamp_s, about_m, searching), about_m);
-  const int pinned_max = reloc.max_unconstrained_directions;
-  if (searching && out.registration.accepted &&
-      out.registration.unconstrained_directions > pinned_max) {
+  if (searching && reloc.enabled) {
+    // An earlier session's map, or a correction gone stale: the fit from the prior is only one
+    // candidate of the search, accepted when no other place fits about as well (an alias along
+    // the bank fits the prior's own fit within the 2 m bound).
+    const RegistrationResult from_prior = out.registration;
+    out.registration.accepted = false;
+    out.registration.transform = guess;
+    if (sweep.stamp_s - last_relocalization_s_ >= reloc.retry_period_s) {
+      last_relocalization_s_ = sweep.stamp_s;
+      RegistrationResult relocalized;
+      std::string why;
+      if (relocalize(sweep.points, guess, prior_pose, from_prior, &relocalized, &why)) {
+        out.registration = relocalized;
+        out.relocalized = true;
+      } else {
+        out.registration.reason = (from_prior.accepted ? std::string() : from_prior.reason + "; ") +
+                                  "relocalization: " + why;
+      }
+    } else {
+      out.registration.reason = "relocalising: waiting for the next search (retry_period_s)";
+    }
+  } else if (searching && out.registration.accepted &&
+             out.registration.unconstrained_directions > reloc.max_unconstrained_directions) {
     // With the prior as loose as the pose source's absolute error, a partly constrained fit may
     // be any of the places along the free directions: not a place found.
     out.registration.accepted = false;
     out.registration.transform = guess;
     out.registration.reason =
         "relocalising: " + std::to_string(out.registration.unconstrained_directions) +
-        " directions free (a place must be pinned, at most " + std::to_string(pinned_max) + ")";
-  }
-  if (!out.registration.accepted && searching && reloc.enabled &&
-      sweep.stamp_s - last_relocalization_s_ >= reloc.retry_period_s) {
-    // The session's GPS offsets are not the map's: look for the place around the prior.
-    last_relocalization_s_ = sweep.stamp_s;
-    RegistrationResult relocalized;
-    std::string why;
-    if (relocalize(sweep.points, guess, prior_pose, &relocalized, &why)) {
-      out.registration = relocalized;
-      out.relocalized = true;
-    } else {
-      out.registration.reason += "; relocalization: " + why;
-    }
+        " directions free (a place must be pinned, at most " +
+        std::to_string(reloc.max_unconstrained_directions) + ")";
   }
   if (out.registration.accepted) {
     localized_ = true;
@@ -322,7 +336,11 @@ SweepOutcome MapMaintainer::processSweepOnline(Sweep sweep, const Eigen::Isometr
   if (!out.registration.accepted) {
     ++counters_.registrations_rejected;
     out.corrected_pose = guess * prior_pose;
-    if (mode_ == Mode::kMapping && params_.map.extend_unexplored && out.registration.unexplored) {
+    // Until this session has found an earlier session's map, "unexplored" may only mean that the
+    // prior is metres off: its points at the prior would start a second, shifted shore, which
+    // the next sweeps would then register to.
+    if (mode_ == Mode::kMapping && params_.map.extend_unexplored && out.registration.unexplored &&
+        localized_) {
       // The sweep looks mostly at shore the map has not seen: without it the map would never
       // follow the boat. Its points enter at the prior pose (no dynamic update: nothing to
       // compare with); any other rejection keeps a misregistered sweep out of the map.

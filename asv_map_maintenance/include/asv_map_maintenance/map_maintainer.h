@@ -126,8 +126,10 @@ class MapMaintainer {
   double last_accepted_s_ = -1e300;  // sweep stamp of the last accepted registration
   /// Registers `points` from a grid of horizontal shifts of `guess`; true with the one
   /// unambiguous best solution, else false with the reason.
+  /// `from_prior` is the registration from `guess` itself, one of the candidates.
   bool relocalize(const std::vector<Eigen::Vector3f>& points, const Eigen::Isometry3d& guess,
-                  const Eigen::Isometry3d& prior_pose, RegistrationResult* found, std::string* why);
+                  const Eigen::Isometry3d& prior_pose, const RegistrationResult& from_prior,
+                  RegistrationResult* found, std::string* why);
   MaintainerCounters counters_;
 
   // Sweeps held for the pose graph, as assembled (sanitised, before any correction).

@@ -93,7 +93,7 @@ struct MapParams {
   std::int64_t bootstrap_points = 2000;  // [-] while the map is smaller, sweeps are merged at
                                          //     the prior pose (too little to register against)
   std::int64_t max_points = 5000000;     // [-] points beyond this are refused (counted)
-  int insert_max_unconstrained_directions = 5;  // [-] an accepted sweep leaving more directions
+  int insert_max_unconstrained_directions = 1;  // [-] an accepted sweep leaving more directions
                                                 //     free corrects the pose only: its points,
                                                 //     known along them only as well as the
                                                 //     prior, neither update P(dynamic) nor enter
