@@ -77,38 +77,23 @@ Eigen::Matrix<double, 6, 6> swapBlocks() {
   return s;
 }
 
-// Moves a (t, w) covariance of a left perturbation from rotations about `from_m` to rotations
-// about `to_m`: t_to = t_from + w x (to - from).
-Eigen::Matrix<double, 6, 6> rereference(const Eigen::Matrix<double, 6, 6>& cov,
-                                        const Eigen::Vector3d& from_m,
-                                        const Eigen::Vector3d& to_m) {
-  Eigen::Matrix<double, 6, 6> J = Eigen::Matrix<double, 6, 6>::Identity();
-  J.block<3, 3>(0, 3) = -skew(to_m - from_m);
-  return J * cov * J.transpose();
+// (a, b) -> (b, a) of a 6-vector's 3-blocks: the pose graph's (t, w) <-> this file's (w, t).
+Eigen::Matrix<double, 6, 1> swapped(const Eigen::Matrix<double, 6, 1>& v) {
+  Eigen::Matrix<double, 6, 1> out;
+  out << v.tail<3>(), v.head<3>();
+  return out;
 }
 
 // The left perturbation (w [rad], t [m] at `center`) that takes `from` to `to`.
 Eigen::Matrix<double, 6, 1> perturbation(const Eigen::Isometry3d& to, const Eigen::Isometry3d& from,
                                          const Eigen::Vector3d& center) {
-  const Eigen::Isometry3d delta = to * from.inverse();
-  const Eigen::AngleAxisd aa(delta.linear());
-  Eigen::Matrix<double, 6, 1> x;
-  x.head<3>() = aa.angle() * aa.axis();
-  x.tail<3>() = delta * center - center;
-  return x;
+  return swapped(correctionVector(to * from.inverse(), center));
 }
 
 // The transform `base` moved by the left perturbation x = (w, t at `center`).
 Eigen::Isometry3d perturbed(const Eigen::Isometry3d& base, const Eigen::Matrix<double, 6, 1>& x,
                             const Eigen::Vector3d& center) {
-  const Eigen::Vector3d omega = x.head<3>();
-  const double angle = omega.norm();
-  Eigen::Matrix3d dR = Eigen::Matrix3d::Identity();
-  if (angle > 0.0) dR = Eigen::AngleAxisd(angle, omega / angle).toRotationMatrix();
-  Eigen::Isometry3d delta = Eigen::Isometry3d::Identity();
-  delta.linear() = dR;
-  delta.translation() = center + x.tail<3>() - dR * center;
-  return delta * base;
+  return correctionTransform(swapped(x), center) * base;
 }
 
 // Chi-square quantile with `dof` degrees of freedom at the one-sided normal quantile z
@@ -132,6 +117,18 @@ Eigen::Matrix<double, 6, 6> fromScaled(const Eigen::Matrix<double, 6, 6>& cov_sc
 }
 
 }  // namespace
+
+Matrix6 rereferenceJacobian(const Eigen::Vector3d& from_m, const Eigen::Vector3d& to_m) {
+  Matrix6 J = Matrix6::Identity();
+  J.block<3, 3>(0, 3) = -skew(to_m - from_m);  // t_to = t_from + w x (to - from)
+  return J;
+}
+
+Matrix6 rereference(const Matrix6& covariance, const Eigen::Vector3d& from_m,
+                    const Eigen::Vector3d& to_m) {
+  const Matrix6 J = rereferenceJacobian(from_m, to_m);
+  return J * covariance * J.transpose();
+}
 
 IcpRegistration::IcpRegistration(const ReadingFilterParams& filters, const IcpParams& icp)
     : filters_(filters), icp_(icp) {}

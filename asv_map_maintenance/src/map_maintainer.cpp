@@ -125,6 +125,10 @@ bool MapMaintainer::relocalize(const std::vector<Eigen::Vector3f>& points,
   // rejected (a place that fits best but is unconstrained, next to an alias that passes).
   std::vector<RegistrationResult, Eigen::aligned_allocator<RegistrationResult>> tried_results;
   tried_results.push_back(from_prior);  // the unshifted prior, registered already
+  // The prior stays the unshifted guess, as uncertain as the pose source allows: a shift only
+  // starts ICP in another basin.
+  const Eigen::Vector3d about_m = (guess * prior_pose).translation();
+  const RegistrationPrior prior = registrationPrior(0.0, about_m, true);
   std::size_t tried = 1;
   for (int i = -steps; i <= steps; ++i) {
     for (int j = -steps; j <= steps; ++j) {
@@ -132,11 +136,7 @@ bool MapMaintainer::relocalize(const std::vector<Eigen::Vector3f>& points,
       if ((i == 0 && j == 0) || shift.norm() > r.search_radius_m + 1e-9) continue;  // 0: tried
       const Eigen::Isometry3d shifted = Eigen::Translation3d(shift) * guess;
       ++tried;
-      // The prior stays the unshifted guess, as uncertain as the pose source allows: the shift
-      // only starts ICP in another basin.
-      const Eigen::Vector3d about_m = (guess * prior_pose).translation();
-      tried_results.push_back(icp_.registerPoints(points, *map_, shifted,
-                                                  registrationPrior(0.0, about_m, true), about_m));
+      tried_results.push_back(icp_.registerPoints(points, *map_, shifted, prior, about_m));
     }
   }
   // Where ICP itself took base_link (before the fusion with the prior, which differs between
@@ -197,10 +197,7 @@ RegistrationPrior MapMaintainer::registrationPrior(double stamp_s, const Eigen::
   }
   // The correction's rotation uncertainty moves its translation uncertainty with the lever.
   Matrix6 c = correction_covariance_;
-  Eigen::Matrix<double, 6, 6> J = Eigen::Matrix<double, 6, 6>::Identity();
-  const Eigen::Vector3d lever = about_m - correction_about_m_;
-  J.block<3, 3>(0, 3) << 0, lever.z(), -lever.y(), -lever.z(), 0, lever.x(), lever.y(), -lever.x(),
-      0;
+  const Matrix6 J = rereferenceJacobian(correction_about_m_, about_m);
   c = J * c * J.transpose();
   const double dt_s =
       correction_stamp_s_ > -1e299 ? std::max(0.0, stamp_s - correction_stamp_s_) : 0.0;

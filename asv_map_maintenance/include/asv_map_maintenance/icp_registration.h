@@ -46,6 +46,14 @@ struct RegistrationPrior {
   Matrix6 covariance = Matrix6::Identity();
 };
 
+/// Moves a covariance [m^2, rad^2] of a small left perturbation (t, w) from rotations about
+/// `from_m` to rotations about `to_m` (the rotation's uncertainty adds translation along the
+/// lever arm).
+Matrix6 rereference(const Matrix6& covariance, const Eigen::Vector3d& from_m,
+                    const Eigen::Vector3d& to_m);
+/// The Jacobian J of that move: covariance_to = J covariance_from J^T.
+Matrix6 rereferenceJacobian(const Eigen::Vector3d& from_m, const Eigen::Vector3d& to_m);
+
 /// [m] Floor of the systematic error that weighs ICP against the prior (a noise-free synthetic
 /// sweep would otherwise carry infinite information).
 constexpr double kMinSystematicErrorM = 1.0e-4;
