@@ -4,6 +4,11 @@
 frontend:
   reorder_buffer_s: 0.05        # [s] measurements are held this long and released in stamp order (default 0.05)
   max_time_jump_s: 2.0          # [s] a forward stamp gap larger than this resets the filter (default 2.0)
+  # Divergence: the filter is reset and the reset counted (status, /diagnostics ERROR, process_bag's
+  # summary; process_bag --strict then fails) when its state passes one of these bounds
+  max_speed_mps: 30.0           # [m/s] estimated speed above this: no surface vessel's (default 30)
+  max_position_std_m: 10000.0   # [m] position standard deviation above this: a blow-up, not the honest growth of an outage (IC: 250 m after 60 s without GPS, test_sensor_faults); beyond the datum bound, it could be anywhere (default 10000)
+  max_consecutive_gated: 50     # [-] compass readings or map fixes gated in a row: the state, not the sensor, is off (default 50)
 imu:
   max_specific_force_mps2: 196.1  # [m/s^2] |accel| above this (20 g) is rejected as absurd (default 196.1)
   max_angular_rate_radps: 20.0    # [rad/s] |gyro| above this is rejected as absurd (default 20.0)
@@ -75,6 +80,7 @@ world_frame:
   datum_latitude_deg: 47.32023      # [deg] WGS84 datum of local_enu, height reference of all (default 47.32023)
   datum_longitude_deg: 8.553017     # [deg] WGS84 (default 8.553017)
   datum_height_m: 406.0             # [m] ellipsoidal height of the lake surface (default 406.0)
+  max_datum_distance_m: 5000.0      # [m] fixes farther from the datum are refused (counted invalid, named in diagnostics and the summary): the ENU plane leaves the water by d^2/2R (2 m at 5 km) and tilts the vertical by d/R; put the datum where the boat works (default 5000)
   magnetic_declination_rad: 0.035   # [rad] east-positive, added to magnetic compass headings (~2.0 deg at Zurich, WMM 2015) (default 0.035)
 output:
   world_frame_id: map               # frame_id of the odometry (default map)

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
+#include <string>
 
 namespace asv_estimation {
 
@@ -83,6 +85,7 @@ bool Estimator::admit(Sensor sensor, double stamp, bool valid) {
       released_until_ = kNaN;
       timeline_candidates_ = 0;
       consecutive_gps_gated_ = 0;
+      consecutive_gated_.fill(0);
     }
   }
   const std::size_t index = static_cast<std::size_t>(sensor);
@@ -119,6 +122,7 @@ void Estimator::release(double up_to_stamp) {
     released_until_ = std::get<0>(buffer_.begin()->first);
     buffer_.erase(buffer_.begin());
     dispatch(pending);
+    checkHealth(pending.sensor, released_until_);
     if (!fusesMapFixes()) continue;
     // The motion history bridges late map fixes: one entry per released stamp, as far back as a
     // fix may be late (plus the reorder buffer it waited in).
@@ -131,6 +135,51 @@ void Estimator::release(double up_to_stamp) {
     while (motion_history_.size() > 2 && motion_history_[1].stamp < keep_from)
       motion_history_.pop_front();
   }
+}
+
+std::string Estimator::divergenceReason() const {
+  const NavState s = state();
+  const Eigen::Vector3d position_variance = s.pose_covariance.diagonal().head<3>();
+  std::ostringstream why;
+  if (!s.position_ned.allFinite() || !s.velocity_frd.allFinite() ||
+      !s.orientation_ned_frd.coeffs().allFinite() || !s.pose_covariance.allFinite() ||
+      !s.twist_covariance.allFinite()) {
+    why << "non-finite state or covariance";
+  } else if (s.velocity_frd.norm() > frontend_.max_speed_mps) {
+    why << "speed " << s.velocity_frd.norm() << " m/s above frontend.max_speed_mps ("
+        << frontend_.max_speed_mps << ")";
+  } else if (position_variance.minCoeff() < 0.0 ||
+             position_variance.maxCoeff() >
+                 frontend_.max_position_std_m * frontend_.max_position_std_m) {
+    why << "position variance " << position_variance.maxCoeff()
+        << " m^2 beyond frontend.max_position_std_m (" << frontend_.max_position_std_m
+        << " m) or negative";
+  } else {
+    for (Sensor sensor : {Sensor::kCompass, Sensor::kMapFix}) {
+      const int gated = consecutive_gated_[static_cast<std::size_t>(sensor)];
+      if (gated < frontend_.max_consecutive_gated) continue;
+      why << gated << " " << sensorName(sensor)
+          << " measurements gated in a row (frontend.max_consecutive_gated)";
+      break;
+    }
+  }
+  return why.str();
+}
+
+void Estimator::checkHealth(Sensor sensor, double stamp) {
+  if (sensor == Sensor::kImu && ++imu_since_health_check_ < kImuSamplesPerHealthCheck) return;
+  imu_since_health_check_ = 0;
+  if (!initialized()) return;
+  const std::string why = divergenceReason();
+  if (why.empty()) return;
+  // A diverged state is not an estimate: start over from the next fixes, as after a new
+  // timeline, and say so (status, diagnostics, the headless summary).
+  reset();
+  ++divergences_;
+  if (divergence_log_.size() < kDivergencesLogged) divergence_log_.push_back({stamp, why});
+  motion_history_.clear();
+  consecutive_gated_.fill(0);
+  consecutive_gps_gated_ = 0;
 }
 
 void Estimator::flush() {
@@ -146,6 +195,8 @@ void Estimator::dispatch(const Pending& pending) {
       processGps(pending.gps);
       break;
     case Sensor::kCompass:
+      compass_repeats_ = pending.compass.heading == last_released_compass_heading_;
+      last_released_compass_heading_ = pending.compass.heading;
       processCompass(pending.compass);
       break;
     case Sensor::kThrusters:

@@ -1,6 +1,7 @@
 #include "asv_estimation/geodesy.h"
 
 #include <proj.h>
+#include <GeographicLib/Geodesic.hpp>
 #include <GeographicLib/LocalCartesian.hpp>
 #include <GeographicLib/UTMUPS.hpp>
 
@@ -104,6 +105,16 @@ double GeodeticConverter::gridConvergence(double lat, double lon) const {
   }
   const Eigen::Vector3d d = b - a;
   return std::atan2(d.x(), d.y());  // true north seen in grid axes, positive towards east
+}
+
+double GeodeticConverter::distanceFromDatum(double latitude_deg, double longitude_deg) const {
+  if (!std::isfinite(latitude_deg) || !std::isfinite(longitude_deg) ||
+      std::abs(latitude_deg) > 90.0)
+    return std::nan("");
+  double distance_m = 0.0;
+  GeographicLib::Geodesic::WGS84().Inverse(datum_.latitude_deg, datum_.longitude_deg, latitude_deg,
+                                           longitude_deg, distance_m);
+  return distance_m;
 }
 
 }  // namespace asv_estimation

@@ -29,6 +29,9 @@ FrontendParams loadFrontendParams(asv_common::StrictConfig& c) {
   FrontendParams p;
   p.reorder_buffer_s = c.getDouble("frontend.reorder_buffer_s", 0.0, 1.0);
   p.max_time_jump_s = c.getDouble("frontend.max_time_jump_s", 0.01, 60.0);
+  p.max_speed_mps = c.getDouble("frontend.max_speed_mps", 0.1, 1000.0);
+  p.max_position_std_m = c.getDouble("frontend.max_position_std_m", 0.01, 1.0e6);
+  p.max_consecutive_gated = c.getInt("frontend.max_consecutive_gated", 1, 1000000);
   p.max_specific_force_mps2 = c.getDouble("imu.max_specific_force_mps2", 1.0, 1000.0);
   p.max_angular_rate_radps = c.getDouble("imu.max_angular_rate_radps", 0.1, 100.0);
   p.gps_gate_chi2 = c.getDouble("gps.gate_chi2", 1e-3, kInf);
@@ -193,6 +196,7 @@ OutputParams loadOutputParams(asv_common::StrictConfig& c) {
   p.datum_latitude_deg = c.getDouble("world_frame.datum_latitude_deg", -90.0, 90.0);
   p.datum_longitude_deg = c.getDouble("world_frame.datum_longitude_deg", -180.0, 360.0);
   p.datum_height_m = c.getDouble("world_frame.datum_height_m", -1000.0, 10000.0);
+  p.max_datum_distance_m = c.getDouble("world_frame.max_datum_distance_m", 1.0, 2.0e7);
   p.magnetic_declination_rad = c.getDouble("world_frame.magnetic_declination_rad", -M_PI, M_PI);
   p.world_frame_id = c.getString("output.world_frame_id");
   p.base_frame_id = c.getString("output.base_frame_id");

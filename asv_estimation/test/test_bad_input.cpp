@@ -384,6 +384,9 @@ std::vector<Case> makeCases() {
                                [](Message* m) { m->compass.heading = 100.0; }));
   cases.push_back(invalidField("gps_latitude_absurd_95deg", Sensor::kGps,
                                [](Message* m) { m->gps.latitude = 95.0; }));
+  // A valid WGS84 fix 11 km from the datum (world_frame.max_datum_distance_m 5 km).
+  cases.push_back(invalidField("gps_11km_from_the_datum", Sensor::kGps,
+                               [](Message* m) { m->gps.latitude += 0.1; }));
   cases.push_back(invalidField("gps_no_fix", Sensor::kGps, [](Message* m) {
     m->gps.status.status = sensor_msgs::NavSatStatus::STATUS_NO_FIX;
   }));
@@ -443,6 +446,7 @@ struct RunResult {
   NavState state;
   std::array<SensorCounters, kSensorCount> counters;
   std::uint64_t resets = 0;
+  std::uint64_t divergences = 0;
   Errors errors;
 };
 
@@ -513,6 +517,12 @@ RunResult runFilter(const std::string& kind, const Case* c) {
             sensor + " 1 " + (c->counter == Counter::kInvalid ? "invalid" : "out of order");
         EXPECT_NE(stat.message.find(news), std::string::npos) << stat.message;
         EXPECT_EQ(diagnosticValue(stat, sensor + " " + what), std::to_string(expected));
+        if (c->name == "gps_11km_from_the_datum") {  // the reason is named, not only counted
+          EXPECT_NE(stat.message.find("gps 1 beyond world_frame.max_datum_distance_m (111"),
+                    std::string::npos)
+              << stat.message;
+          EXPECT_EQ(adapter.fixesBeyondDatumBound(), 1u);
+        }
       }
     }
     if (c->rest_of_run) {
@@ -563,6 +573,7 @@ RunResult runFilter(const std::string& kind, const Case* c) {
   for (std::size_t s = 0; s < kSensorCount; ++s)
     result.counters[s] = filter.counters(static_cast<Sensor>(s));
   result.resets = filter.resets();
+  result.divergences = filter.divergences();
   return result;
 }
 
@@ -600,6 +611,9 @@ TEST_P(BadInput, IsCountedReportedAndRecoveredFrom) {
   SCOPED_TRACE(kind + " / " + c.name);
   const RunResult& clean = cleanRun(kind);
   const RunResult result = runFilter(kind, &c);
+  // A bad input is counted where it belongs; it never passes for a diverged state.
+  EXPECT_EQ(clean.divergences, 0u);
+  EXPECT_EQ(result.divergences, 0u);
   if (c.counter == Counter::kIgnored || (kind == "ic" && c.sensor == Sensor::kThrusters)) {
     expectIdentical(result, clean);  // an unread field changes nothing
   }
@@ -622,6 +636,104 @@ INSTANTIATE_TEST_SUITE_P(AllFilters, BadInput,
                          ::testing::Combine(::testing::Values("ic", "mb3d", "mbcf"),
                                             ::testing::Range(0, static_cast<int>(cases().size()))),
                          caseName);
+
+// ---------------------------------------------------------------------------------------------
+// Divergence: a fault the front end cannot see in one message drives the state off; the filter
+// must notice, reset, say why (status, diagnostics ERROR) and track again on good data.
+
+struct DivergenceRun {
+  double detected_t = -1.0;  // [s] scenario time of the message after which it was detected
+  std::string reason, status_reason;
+  int diagnostics_level = -1;
+  std::string diagnostics_message;
+  bool initialized_after = true;
+  Errors errors;  // over the final window, after the fault ended at the detection
+};
+
+/// Feeds the run; from `fault_from_t` [s] until the filter reports a divergence each message goes
+/// through `fault` (which may drop it by returning false), then good data to the end.
+DivergenceRun runDivergence(const std::string& kind, double fault_from_t,
+                            const std::function<bool(Message*)>& fault) {
+  const SyntheticRun& run = syntheticRun();
+  EstimatorAdapter adapter(kind, configFile(kind), mounts());
+  EstimatorDiagnostics diagnostics;
+  const Estimator& filter = adapter.filter();
+  DivergenceRun out;
+  const double window_start = run.messages.back().t - kFinalWindowS;
+  for (const Message& original : run.messages) {
+    Message m = original;
+    const bool faulty = m.t >= fault_from_t && filter.divergences() == 0;
+    if (faulty && !fault(&m)) continue;
+    feed(&adapter, m);
+    if (faulty && filter.divergences() > 0) {
+      out.detected_t = m.t;
+      out.reason = filter.divergenceLog().front().reason;
+      out.initialized_after = filter.initialized();
+      out.status_reason = adapter.status(ros::Time(kEpochS))->last_divergence;
+      diagnostic_updater::DiagnosticStatusWrapper stat;
+      diagnostics.fill(adapter, &stat);
+      out.diagnostics_level = stat.level;
+      out.diagnostics_message = stat.message;
+    }
+    if (m.sensor == Sensor::kImu && m.t >= window_start && filter.initialized())
+      accumulateError(filter, run, 0.0, &out.errors);
+  }
+  EXPECT_EQ(filter.divergences(), out.detected_t >= 0.0 ? 1u : 0u) << "one fault, one reset";
+  std::printf(
+      "[%s] divergence detected at %.2f s (%s); recovered to position %.3f m, heading "
+      "%.3f deg, tilt %.3f deg\n",
+      kind.c_str(), out.detected_t, out.reason.c_str(), out.errors.position_m,
+      out.errors.heading_rad * 180.0 / M_PI, out.errors.tilt_rad * 180.0 / M_PI);
+  EXPECT_TRUE(stateSound(filter));
+  return out;
+}
+
+void expectDetectedAndRecovered(const DivergenceRun& r, const std::string& reason_part,
+                                double earliest_t, double latest_t) {
+  ASSERT_GE(r.detected_t, earliest_t) << "not detected";
+  EXPECT_LE(r.detected_t, latest_t);
+  EXPECT_NE(r.reason.find(reason_part), std::string::npos) << r.reason;
+  EXPECT_EQ(r.status_reason, r.reason);
+  EXPECT_FALSE(r.initialized_after) << "a diverged state must not stay the estimate";
+  EXPECT_EQ(r.diagnostics_level, diagnostic_msgs::DiagnosticStatus::ERROR);
+  EXPECT_NE(r.diagnostics_message.find("diverged and reset: 1 divergence(s)"), std::string::npos)
+      << r.diagnostics_message;
+  EXPECT_LT(r.errors.position_m, kMaxPositionErrorM);
+  EXPECT_LT(r.errors.heading_rad, kMaxHeadingErrorRad);
+  EXPECT_LT(r.errors.tilt_rad, kMaxTiltErrorRad);
+}
+
+TEST(Divergence, CompassTurned90DegreesIsAGatedRunThatResetsTheEkfs) {
+  // Every reading passes the front end (finite, in range); the EKFs' gate rejects them one by one.
+  // (MBCF's complementary filter has no covariance to gate with: after a run of gated headings it
+  // follows the compass again by design, MbcfFilter::kMaxConsecutiveCompassGated.)
+  for (const std::string kind : {"ic", "mb3d"}) {
+    SCOPED_TRACE(kind);
+    // From 5 s (the filters track by then), so that the restart has as long to re-converge as
+    // the bad-input cases' (15 s).
+    const double fault_from_t = 5.0;
+    const DivergenceRun r = runDivergence(kind, fault_from_t, [](Message* m) {
+      if (m->sensor == Sensor::kCompass)
+        m->compass.heading = wrapAngle(m->compass.heading + M_PI_2);
+      return true;
+    });
+    // 50 readings in a row (frontend.max_consecutive_gated): 5 s at the run's 10 Hz.
+    expectDetectedAndRecovered(r, "compass measurements gated in a row", fault_from_t + 4.0,
+                               fault_from_t + 6.0);
+  }
+}
+
+TEST(Divergence, AccelerometerFaultInAGpsOutageExceedsTheSpeedBoundOfIc) {
+  // IC integrates the accelerometer: 8 m/s^2 of forward offset without GPS passes 30 m/s
+  // (frontend.max_speed_mps) within ~4 s. The model-based filters take their velocity from the
+  // model and thrust, so this fault cannot drive them there.
+  const DivergenceRun r = runDivergence("ic", kInjectS, [](Message* m) {
+    if (m->sensor == Sensor::kGps) return false;
+    if (m->sensor == Sensor::kImu) m->imu.linear_acceleration.x += 8.0;
+    return true;
+  });
+  expectDetectedAndRecovered(r, "above frontend.max_speed_mps", kInjectS + 2.0, kInjectS + 5.0);
+}
 
 TEST(BadInputSetup, ShippedConfigsUseTheDatumOfTheSyntheticRun) {
   // The messages are written with OutputParams' default datum; the shipped files must agree.

@@ -151,6 +151,7 @@ TEST(Estimators, AllThreePublishOdometryInRep103Frames) {
   std::lock_guard<std::mutex> lock(listener.mutex);
   for (const std::string name : {"ic", "mb3d", "mbcf"}) {
     SCOPED_TRACE(name);
+    EXPECT_EQ(listener.status[name].divergences, 0u) << listener.status[name].last_divergence;
     ASSERT_GT(listener.count[name], 100) << "odometry of " << name << " not published";
     EXPECT_TRUE(listener.initialized[name]);
     const nav_msgs::Odometry& o = listener.last[name];

@@ -155,6 +155,31 @@ TEST(Geodesy, LocalEnuAxesAndScale) {
   EXPECT_NEAR(enu.y(), 0.0, 0.01);
 }
 
+TEST(Geodesy, DistanceFromTheDatumIsTheEllipsoidalArc) {
+  // Along a meridian the geodesic is the meridian arc: M(phi) integrated over 0.1 deg (Simpson,
+  // the radius of curvature as above), the same for every frame type.
+  GeodeticDatum datum;
+  const double a = 6378137.0, f = 1.0 / 298.257223563, e2 = f * (2.0 - f);
+  const auto meridian_radius = [&](double latitude_deg) {
+    const double s = std::sin(latitude_deg * M_PI / 180.0);
+    return a * (1.0 - e2) / std::pow(1.0 - e2 * s * s, 1.5);
+  };
+  const double step_deg = 0.1, lat0 = datum.latitude_deg;
+  const double arc_m = step_deg * M_PI / 180.0 / 6.0 *
+                       (meridian_radius(lat0) + 4.0 * meridian_radius(lat0 + step_deg / 2.0) +
+                        meridian_radius(lat0 + step_deg));
+  for (const auto frame : {GeodeticConverter::Frame::kLocalEnu, GeodeticConverter::Frame::kUtm}) {
+    GeodeticConverter converter(frame, datum);
+    EXPECT_NEAR(converter.distanceFromDatum(lat0 + step_deg, datum.longitude_deg), arc_m, 1e-3);
+    EXPECT_NEAR(converter.distanceFromDatum(lat0, datum.longitude_deg), 0.0, 1e-9);
+    EXPECT_TRUE(std::isnan(converter.distanceFromDatum(std::nan(""), datum.longitude_deg)));
+    EXPECT_TRUE(std::isnan(converter.distanceFromDatum(95.0, datum.longitude_deg)));
+  }
+  // 1000 km east: a datum left at another site.
+  GeodeticConverter local(GeodeticConverter::Frame::kLocalEnu, datum);
+  EXPECT_GT(local.distanceFromDatum(lat0, datum.longitude_deg + 13.3), 9.9e5);
+}
+
 TEST(Geodesy, RejectsBadInput) {
   GeodeticConverter local(GeodeticConverter::Frame::kLocalEnu, GeodeticDatum());
   Eigen::Vector3d enu;

@@ -185,6 +185,7 @@ struct Result {
   std::array<SensorCounters, kSensorCount> counters_after_fault;
   std::array<SensorCounters, kSensorCount> counters_at_end;
   std::uint64_t resets = 0;
+  std::uint64_t divergences = 0;  // a fault the filter rides out is no divergence
   bool finite = true;
 };
 
@@ -260,6 +261,7 @@ Result runFilter(const std::string& kind, const std::function<bool(Message*)>& e
     result.samples.push_back(s);
   }
   result.resets = adapter.filter().resets();
+  result.divergences = adapter.filter().divergences();
   snapshot(&result.counters_at_end);
   return result;
 }
@@ -314,6 +316,7 @@ TEST_P(SensorFaults, GpsOutageOf60s) {
   const Result& clean = cleanRun(kind);
   ASSERT_TRUE(r.finite);
   EXPECT_EQ(r.resets, 0u);
+  EXPECT_EQ(r.divergences, 0u);
   const double pre_max = maxOver(r, 30.0, kGpsOutageStartS, &Sample::position_m);
   const double pre_sigma = at(r, kGpsOutageStartS - 0.1).sigma_m;
   const double outage_max = maxOver(r, kGpsOutageStartS, kGpsOutageEndS, &Sample::position_m);
@@ -359,6 +362,7 @@ TEST_P(SensorFaults, ImuDropoutOf2s) {
   const Result& clean = cleanRun(kind);
   ASSERT_TRUE(r.finite);
   EXPECT_EQ(r.resets, 0u);
+  EXPECT_EQ(r.divergences, 0u);
   const double window_end = kImuDropoutEndS + 10.0;
   const double during_tilt = maxOver(r, kImuDropoutStartS, window_end, &Sample::tilt_rad);
   const double during_heading = maxOver(r, kImuDropoutStartS, window_end, &Sample::heading_rad);
@@ -417,6 +421,7 @@ TEST_P(SensorFaults, CompassStuckFor60s) {
   const Result& clean = cleanRun(kind);
   ASSERT_TRUE(r.finite);
   EXPECT_EQ(r.resets, 0u);
+  EXPECT_EQ(r.divergences, 0u);
   const std::size_t compass = static_cast<std::size_t>(Sensor::kCompass);
   const std::uint64_t gated = r.counters_after_fault[compass].rejected_gate -
                               r.counters_before_fault[compass].rejected_gate;

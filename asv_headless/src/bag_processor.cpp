@@ -15,6 +15,7 @@
 #include <sys/stat.h>
 #include <tf2_msgs/TFMessage.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -602,6 +603,17 @@ ProcessSummary BagProcessor::run() {
     if (!f.adapter->mounted())
       throw std::runtime_error(f.name + ": a sensor mounting is missing in /tf_static (" +
                                f.adapter->lastMountError() + ")");
+    if (f.adapter->fixesBeyondDatumBound() > 0 &&
+        f.adapter->filter().counters(asv_estimation::Sensor::kGps).accepted == 0) {
+      std::ostringstream why;
+      why << f.name << ": every GPS fix was refused, " << f.adapter->fixesBeyondDatumBound()
+          << " of them up to " << f.adapter->farthestFixFromDatumM()
+          << " m from the datum (world_frame.max_datum_distance_m "
+          << f.adapter->output().max_datum_distance_m
+          << "): set world_frame.datum_latitude_deg / datum_longitude_deg / datum_height_m of "
+             "the estimator configs to where the boat works";
+      throw std::runtime_error(why.str());
+    }
     ae::writeTum(o.output_dir + "/trajectories/" + f.name + ".tum", f.trajectory);
     ae::writeFileAtomically(o.output_dir + "/trajectories/" + f.name + ".csv",
                             ae::toTrajectoryCsv(f.trajectory));
@@ -641,7 +653,9 @@ ProcessSummary BagProcessor::run() {
      << "Input: `" << o.input_bag << "`, " << bag_duration << " s, " << messages << " messages.\n\n"
      << (thrust_note.empty() ? std::string() : thrust_note + "\n\n")
      << "## Estimators\n\n| filter | odometry messages | IMU/GPS/compass accepted | "
-        "rejected (invalid / out of order / gate) |\n|---|---|---|---|\n";
+        "rejected (invalid / out of order / gate) | diverged (reset) |\n|---|---|---|---|---|\n";
+  ProcessSummary summary;
+  std::ostringstream divergence_notes, refusal_notes;
   for (const Filter& f : filters) {
     using asv_estimation::Sensor;
     const auto& est = f.adapter->filter();
@@ -653,8 +667,23 @@ ProcessSummary BagProcessor::run() {
       gate += est.counters(s).rejected_gate;
     }
     md << "| " << f.name << " | " << f.odometry_count << " | " << acc << " | " << inv << " / "
-       << ord << " / " << gate << " |\n";
+       << ord << " / " << gate << " | " << est.divergences() << " |\n";
+    if (f.adapter->fixesBeyondDatumBound() > 0)
+      refusal_notes << "- " << f.name << " refused " << f.adapter->fixesBeyondDatumBound()
+                    << " GPS fixes up to " << f.adapter->farthestFixFromDatumM()
+                    << " m from the datum (world_frame.max_datum_distance_m)\n";
+    if (est.divergences() == 0) continue;
+    summary.diverged_filters.push_back(f.name);
+    for (const auto& d : est.divergenceLog())
+      divergence_notes << "- " << f.name << " diverged " << std::fixed << std::setprecision(2)
+                       << d.stamp - bag_start << std::defaultfloat << std::setprecision(4)
+                       << " s into the bag: " << d.reason << "\n";
   }
+  if (!refusal_notes.str().empty()) md << "\n" << refusal_notes.str();
+  if (!summary.diverged_filters.empty())
+    md << "\n**Diverged** (reset each time; their errors below are not results; the first "
+       << asv_estimation::Estimator::kDivergencesLogged << " of each):\n"
+       << divergence_notes.str();
   if (!truth.empty()) {
     std::map<std::string, ae::Trajectory> estimates;
     for (const Filter& f : filters) estimates.emplace(f.name, f.trajectory);
@@ -670,7 +699,16 @@ ProcessSummary BagProcessor::run() {
     md << "\n## Against ground truth (" << o.truth_source
        << ")\n\n| series | median e_pos [m] | "
           "median e_vel [m/s] | e_vel vs GPS |\n|---|---|---|---|\n";
+    const auto diverged = [&](const std::string& series) {
+      // "mbcf_own" is the copy of "mbcf" without map fixes: its own entry decides.
+      return std::find(summary.diverged_filters.begin(), summary.diverged_filters.end(), series) !=
+             summary.diverged_filters.end();
+    };
     for (const auto& s : report.summaries.at("e_pos")) {
+      if (diverged(s.first)) {
+        md << "| " << s.first << " | diverged | diverged | |\n";
+        continue;
+      }
       md << "| " << s.first << " | " << s.second.median << " | ";
       const auto& vel = report.summaries.at("e_vel");
       if (vel.count(s.first)) md << vel.at(s.first).median;
@@ -751,7 +789,6 @@ ProcessSummary BagProcessor::run() {
   timing << std::setprecision(3) << "process_bag: " << bag_duration << " s of bag in " << wall
          << " s (" << bag_duration / wall << "x real time)\n";
   std::cerr << timing.str();
-  ProcessSummary summary;
   summary.markdown = md.str();
   return summary;
 }

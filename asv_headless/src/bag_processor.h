@@ -39,6 +39,8 @@ void loadProcessConfig(const std::string& path, ProcessOptions* options);
 
 struct ProcessSummary {
   std::string markdown;  // the short summary also written to <output>/summary.md
+  /// Filters that diverged (and were reset) during the run: their figures are not results.
+  std::vector<std::string> diverged_filters;
 };
 
 class BagProcessor {

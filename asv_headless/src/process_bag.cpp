@@ -25,11 +25,13 @@ namespace {
 [[noreturn]] void usage(const std::string& error) {
   std::ostream& out = error.empty() ? std::cout : std::cerr;
   if (!error.empty()) out << "process_bag: " << error << "\n";
-  out << "usage: process_bag --input BAG --output DIR [--config YAML] [--previous-map PCD]\n"
+  out << "usage: process_bag --input BAG --output DIR [--config YAML] [--previous-map PCD] "
+         "[--strict]\n"
          "  --config        headless configuration (default: launch_files/config/headless.yaml)\n"
          "  --previous-map  map.pcd of an earlier session to continue (months-apart sessions);\n"
          "                  with map.feedback its sidecar <PCD>.anchor.yaml anchors the map\n"
          "  --quiet         no progress line\n"
+         "  --strict        exit with status 3 when a filter diverged (the results are written)\n"
          "  --help          this text\n";
   std::exit(error.empty() ? 0 : 2);
 }
@@ -39,6 +41,7 @@ namespace {
 int main(int argc, char** argv) {
   asv_headless::ProcessOptions options;
   std::string config_path;
+  bool strict = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     auto value = [&]() -> std::string {
@@ -55,6 +58,8 @@ int main(int argc, char** argv) {
       config_path = value();
     } else if (arg == "--previous-map") {
       options.previous_map = value();
+    } else if (arg == "--strict") {
+      strict = true;
     } else if (arg == "--quiet") {
       options.show_progress = false;
     } else {
@@ -73,6 +78,12 @@ int main(int argc, char** argv) {
     asv_headless::BagProcessor processor(options);
     const asv_headless::ProcessSummary summary = processor.run();
     std::cout << summary.markdown;
+    if (strict && !summary.diverged_filters.empty()) {
+      std::cerr << "process_bag: --strict: diverged:";
+      for (const std::string& name : summary.diverged_filters) std::cerr << " " << name;
+      std::cerr << " (see summary.md)\n";
+      return 3;
+    }
   } catch (const std::exception& e) {
     std::cerr << "process_bag: " << e.what() << "\n";
     return 1;

@@ -272,6 +272,74 @@ TEST_F(ProcessBag, ABagWithoutThrusterCommandsRunsIcAndSaysSo) {
   EXPECT_NE(summary.find("## Map"), std::string::npos) << "the laser and map ran on IC's poses";
 }
 
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  if (at == std::string::npos) return "";
+  return text.replace(at, from.size(), to);
+}
+
+TEST_F(ProcessBag, ADivergedFilterIsMarkedNotReportedAndFailsStrict) {
+  // IC with a speed bound the boat exceeds (0.2 m/s instead of 30): every time it tracks it is
+  // taken as diverged and reset, the way a filter whose state ran off would be.
+  const std::string ic_yaml = kWork + "/ic_diverging.yaml";
+  const std::string ic =
+      replaced(readFile(ros::package::getPath("asv_estimation") + "/config/ic.yaml"),
+               "max_speed_mps: 30.0", "max_speed_mps: 0.2 ");
+  ASSERT_FALSE(ic.empty()) << "the shipped ic.yaml has no max_speed_mps: 30.0";
+  std::ofstream(ic_yaml) << ic;
+  const std::string headless = replaced(readFile(config()), "ic: \"\"", "ic: " + ic_yaml);
+  ASSERT_FALSE(headless.empty()) << config() << " has no ic: \"\"";
+  std::ofstream(kWork + "/diverging.yaml") << headless;
+  const std::string dir = kWork + "/diverging";
+  const std::string command = std::string(PROCESS_BAG_EXECUTABLE) + " --quiet --config " + kWork +
+                              "/diverging.yaml --input " + kWork + "/mission.bag --output " + dir;
+  ASSERT_EQ(run(command + " > " + dir + ".txt 2>&1"), 0) << readFile(dir + ".txt");
+  const std::string summary = readFile(dir + "/summary.md");
+  EXPECT_NE(summary.find("**Diverged**"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("- ic diverged "), std::string::npos) << summary;
+  EXPECT_NE(summary.find("above frontend.max_speed_mps (0.2)"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("| ic | diverged | diverged |"), std::string::npos)
+      << "no median of a diverged filter:\n"
+      << summary;
+  EXPECT_EQ(summary.find("- mbcf diverged"), std::string::npos) << summary;
+  EXPECT_EQ(summary.find("| mbcf | diverged"), std::string::npos) << summary;
+  // --strict: the same results, and the exit status says a filter diverged.
+  EXPECT_EQ(run(command + "_strict --strict > " + dir + "_strict.txt 2>&1"), 3);
+  EXPECT_NE(readFile(dir + "_strict.txt").find("--strict: diverged: ic"), std::string::npos)
+      << readFile(dir + "_strict.txt");
+  const std::string strict_summary = readFile(dir + "_strict/summary.md");  // title: its folder
+  EXPECT_EQ(strict_summary.substr(strict_summary.find('\n')), summary.substr(summary.find('\n')));
+  // The shipped configuration: no divergence on the mission.
+  EXPECT_EQ(readFile(kWork + "/a/summary.md").find("**Diverged**"), std::string::npos);
+}
+
+TEST_F(ProcessBag, RefusesFixesFarFromTheDatumNamingTheKey) {
+  // The estimators' datum left 50 km north of where the boat works: every fix refused, and the
+  // run fails naming the keys to set (before, the model filters diverged without a word).
+  std::string headless = readFile(config());
+  for (const std::string kind : {"ic", "mb3d", "mbcf"}) {
+    const std::string yaml = kWork + "/far_" + kind + ".yaml";
+    const std::string text =
+        replaced(readFile(ros::package::getPath("asv_estimation") + "/config/" + kind + ".yaml"),
+                 "datum_latitude_deg: 47.32023", "datum_latitude_deg: 47.77023");
+    ASSERT_FALSE(text.empty()) << kind << ".yaml has no datum_latitude_deg: 47.32023";
+    std::ofstream(yaml) << text;
+    headless = replaced(headless, kind + ": \"\"", kind + ": " + yaml);
+    ASSERT_FALSE(headless.empty());
+  }
+  std::ofstream(kWork + "/far.yaml") << headless;
+  const std::string dir = kWork + "/far";
+  EXPECT_EQ(run(std::string(PROCESS_BAG_EXECUTABLE) + " --quiet --config " + kWork +
+                "/far.yaml --input " + kWork + "/mission.bag --output " + dir + " > " + dir +
+                ".txt 2>&1"),
+            1);
+  const std::string out = readFile(dir + ".txt");
+  EXPECT_NE(out.find("every GPS fix was refused"), std::string::npos) << out;
+  EXPECT_NE(out.find("m from the datum (world_frame.max_datum_distance_m 5000)"), std::string::npos)
+      << out;
+  EXPECT_NE(out.find("datum_latitude_deg"), std::string::npos) << out;
+}
+
 TEST(ProcessBagInput, RefusesABagWithoutGpsNamingTheTopic) {
   const std::string dir = kWork + "_refuse";
   ASSERT_EQ(run("rm -rf " + dir + " && mkdir -p " + dir), 0);

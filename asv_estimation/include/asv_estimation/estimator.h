@@ -20,8 +20,10 @@
 #include <deque>
 #include <initializer_list>
 #include <map>
+#include <string>
 #include <tuple>
 #include <utility>
+#include <vector>
 
 namespace asv_estimation {
 
@@ -79,6 +81,21 @@ class Estimator {
   /// Restarts on another timeline (a forward or backward stamp jump beyond
   /// frontend.max_time_jump_s confirmed by kTimelineConfirmations consecutive measurements).
   std::uint64_t resets() const { return resets_; }
+  /// A divergence: the state passed a bound of the front end's (non-finite state or covariance,
+  /// speed above frontend.max_speed_mps, position standard deviation above
+  /// frontend.max_position_std_m, frontend.max_consecutive_gated compass readings or map fixes
+  /// gated in a row; a stuck compass, repeating one reading, does not count). The filter was reset
+  /// there and initializes again from the next fixes.
+  struct Divergence {
+    double stamp = 0.0;  // [s] of the measurement after which it was detected
+    std::string reason;
+  };
+  std::uint64_t divergences() const { return divergences_; }
+  /// The first kDivergencesLogged divergences (the count goes on).
+  const std::vector<Divergence>& divergenceLog() const { return divergence_log_; }
+  static constexpr std::size_t kDivergencesLogged = 20;
+  /// The state is checked after every GPS, compass or map fix and every this many IMU samples.
+  static constexpr int kImuSamplesPerHealthCheck = 100;
   static constexpr int kTimelineConfirmations = 10;
   /// Consecutive gated GPS fixes after which the next one is fused anyway (see gateGps).
   static constexpr int kGpsReacquireAfterGated = 10;
@@ -243,9 +260,14 @@ class Estimator {
     c.last_nis = nis;
     if (!(nis <= gate_chi2)) {  // also catches NaN
       ++c.rejected_gate;
+      // A compass repeating one reading bit for bit is stuck: the sensor, not the state, is off
+      // (its readings stay gated, they say nothing about divergence).
+      if (!(sensor == Sensor::kCompass && compass_repeats_))
+        ++consecutive_gated_[static_cast<std::size_t>(sensor)];
       return false;
     }
     ++c.accepted;
+    consecutive_gated_[static_cast<std::size_t>(sensor)] = 0;
     return true;
   }
 
@@ -322,6 +344,10 @@ class Estimator {
     Eigen::Vector3d motion_ned;
   };
   bool admit(Sensor sensor, double stamp, bool valid);
+  /// The divergence test of a released measurement (see Divergence); resets the filter.
+  void checkHealth(Sensor sensor, double stamp);
+  /// Why the current state has diverged, or "" (see Divergence).
+  std::string divergenceReason() const;
   void enqueue(double stamp, Pending&& pending);
   void release(double up_to_stamp);
   void dispatch(const Pending& pending);
@@ -339,9 +365,15 @@ class Estimator {
   std::array<double, kSensorCount> last_stamp_;  // last stamp admitted per sensor
   std::uint64_t sequence_ = 0;
   std::uint64_t resets_ = 0;
-  int consecutive_gps_gated_ = 0;          // GPS fixes gated in a row (see gateGps)
-  int timeline_candidates_ = 0;            // consecutive measurements off the current timeline
-  double timeline_candidate_stamp_ = 0.0;  // [s] stamp of the last of them
+  std::uint64_t divergences_ = 0;
+  std::vector<Divergence> divergence_log_;
+  int imu_since_health_check_ = 0;
+  std::array<int, kSensorCount> consecutive_gated_{};  // gated in a row per sensor
+  bool compass_repeats_ = false;  // the released compass reading equals the previous one
+  double last_released_compass_heading_ = 0.0;  // [rad] the previous released compass reading
+  int consecutive_gps_gated_ = 0;               // GPS fixes gated in a row (see gateGps)
+  int timeline_candidates_ = 0;                 // consecutive measurements off the current timeline
+  double timeline_candidate_stamp_ = 0.0;       // [s] stamp of the last of them
   double newest_stamp_;
   double released_until_;
 };

@@ -49,6 +49,8 @@ class GeodeticConverter {
   /// Angle [rad] from true north to the world frame's grid north at the fix (positive east),
   /// from a 1 m northward finite difference.
   double gridConvergence(double latitude_deg, double longitude_deg) const;
+  /// Geodesic distance [m] on the WGS84 ellipsoid from the datum to a fix (NaN when not finite).
+  double distanceFromDatum(double latitude_deg, double longitude_deg) const;
 
  private:
   struct Impl;

@@ -15,8 +15,13 @@ namespace asv_estimation {
 
 /// Reorder buffer and sanity limits shared by the three filters.
 struct FrontendParams {
-  double reorder_buffer_s = 0.05;          // [s] measurements are held this long to sort them
-  double max_time_jump_s = 2.0;            // [s] a larger forward gap resets the filter
+  double reorder_buffer_s = 0.05;  // [s] measurements are held this long to sort them
+  double max_time_jump_s = 2.0;    // [s] a larger forward gap resets the filter
+  // Divergence (Estimator::divergences): an initialized filter whose state passes one of these
+  // bounds is reset, counted and reported, never published as an estimate.
+  double max_speed_mps = 30.0;             // [m/s] estimated speed above this (no surface vessel's)
+  double max_position_std_m = 1.0e4;       // [m] position standard deviation above this
+  int max_consecutive_gated = 50;          // compass or map fixes gated in a row (GPS: see gateGps)
   double max_specific_force_mps2 = 196.1;  // [m/s^2] |accel| above this (20 g) is absurd
   double max_angular_rate_radps = 20.0;    // [rad/s] |gyro| above this is absurd
   double gps_gate_chi2 = 16.27;            // [-] chi^2(3) at 99.9 %
@@ -182,7 +187,10 @@ struct OutputParams {
   double datum_latitude_deg = 47.32023;        // [deg] WGS84
   double datum_longitude_deg = 8.553017;       // [deg] WGS84
   double datum_height_m = 406.0;               // [m] ellipsoidal
-  double magnetic_declination_rad = 0.0;       // [rad] east-positive, for magnetic headings
+  // [m] fixes farther from the datum are refused: the frames are local (the ENU plane leaves the
+  // water by d^2 / 2R, 2 m at 5 km, and tilts the vertical by d / R)
+  double max_datum_distance_m = 5000.0;
+  double magnetic_declination_rad = 0.0;  // [rad] east-positive, for magnetic headings
   std::string world_frame_id = "map";
   std::string base_frame_id = "base_link";
   bool publish_tf = false;

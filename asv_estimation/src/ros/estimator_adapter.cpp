@@ -2,7 +2,9 @@
 
 #include <asv_common/strict_config.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "asv_estimation/frames.h"
@@ -89,7 +91,16 @@ bool EstimatorAdapter::onImu(const sensor_msgs::Imu& msg) {
 bool EstimatorAdapter::onGps(const sensor_msgs::NavSatFix& msg) {
   if (!mount(&gps_mount_, msg.header.frame_id)) return false;
   filter_->setGpsLeverArm(frames::frdFromFlu(gps_mount_.t_base_sensor));
-  filter_->addGps(ros_conversions::gpsFromMsg(msg, *geodesy_));
+  GpsSample fix = ros_conversions::gpsFromMsg(msg, *geodesy_);
+  const double from_datum_m = geodesy_->distanceFromDatum(msg.latitude, msg.longitude);
+  if (from_datum_m > output_.max_datum_distance_m) {
+    // Valid WGS84, but outside the local frame's reach (a datum left at another site): the
+    // model filters would chase a water surface kilometres below the plane.
+    ++fixes_beyond_datum_;
+    farthest_fix_from_datum_m_ = std::max(farthest_fix_from_datum_m_, from_datum_m);
+    fix.antenna_position_ned.setConstant(std::numeric_limits<double>::quiet_NaN());
+  }
+  filter_->addGps(fix);  // a refused fix is counted invalid by the filter
   return true;
 }
 
@@ -159,6 +170,9 @@ asv_msgs::EstimatorStatusPtr EstimatorAdapter::status(const ros::Time& stamp) co
   status->estimator = filter_->name();
   status->initialized = filter_->initialized();
   status->resets = filter_->resets();
+  status->divergences = filter_->divergences();
+  if (!filter_->divergenceLog().empty())
+    status->last_divergence = filter_->divergenceLog().back().reason;
   for (std::size_t i = 0; i < kSensorCount; ++i) {
     const Sensor sensor = static_cast<Sensor>(i);
     if (sensor == Sensor::kThrusters && !usesThrusters()) continue;

@@ -34,9 +34,28 @@ void EstimatorDiagnostics::fill(const EstimatorAdapter& adapter,
     note(std::to_string(filter.resets() - seen_resets_) + " restart(s) on a new timeline");
   }
   seen_resets_ = filter.resets();
+  if (adapter.fixesBeyondDatumBound() > seen_beyond_datum_) {
+    note("gps " + std::to_string(adapter.fixesBeyondDatumBound() - seen_beyond_datum_) +
+         " beyond world_frame.max_datum_distance_m (" +
+         std::to_string(static_cast<long long>(adapter.farthestFixFromDatumM())) +
+         " m from the datum: set the datum where the boat works)");
+  }
+  seen_beyond_datum_ = adapter.fixesBeyondDatumBound();
+  // A divergence since the last report is an ERROR: the estimates before it were wrong, and the
+  // filter is initializing again.
+  std::string diverged;
+  if (filter.divergences() > seen_divergences_) {
+    diverged = std::to_string(filter.divergences() - seen_divergences_) + " divergence(s)";
+    if (!filter.divergenceLog().empty())
+      diverged += " (last logged: " + filter.divergenceLog().back().reason + ")";
+  }
+  seen_divergences_ = filter.divergences();
   const std::string suffix = news.empty() ? "" : "; since last report: " + news;
 
-  if (!adapter.mounted()) {
+  if (!diverged.empty()) {
+    stat->summary(diagnostic_msgs::DiagnosticStatus::ERROR,
+                  "diverged and reset: " + diverged + suffix);
+  } else if (!adapter.mounted()) {
     stat->summary(diagnostic_msgs::DiagnosticStatus::ERROR,
                   "sensor mounting missing in TF" + suffix);
   } else if (!filter.initialized()) {
@@ -60,6 +79,8 @@ void EstimatorDiagnostics::fill(const EstimatorAdapter& adapter,
   }
   stat->add("messages dropped without mounting", adapter.unmountedDrops());
   stat->add("resets", filter.resets());
+  stat->add("divergences", filter.divergences());
+  stat->add("gps fixes beyond the datum bound", adapter.fixesBeyondDatumBound());
 }
 
 }  // namespace asv_estimation

@@ -75,6 +75,10 @@ class EstimatorAdapter {
   /// Messages dropped because their sensor's mounting was unknown.
   std::uint64_t unmountedDrops() const { return unmounted_drops_; }
   const std::string& lastMountError() const { return last_mount_error_; }
+  /// GPS fixes refused for lying farther than world_frame.max_datum_distance_m from the datum
+  /// (also counted invalid by the filter), and the farthest of them [m].
+  std::uint64_t fixesBeyondDatumBound() const { return fixes_beyond_datum_; }
+  double farthestFixFromDatumM() const { return farthest_fix_from_datum_m_; }
 
  private:
   struct Mount {
@@ -94,6 +98,8 @@ class EstimatorAdapter {
   Mount imu_mount_, gps_mount_, compass_mount_;
   double last_taken_stamp_ = -1.0;
   std::uint64_t unmounted_drops_ = 0;
+  std::uint64_t fixes_beyond_datum_ = 0;
+  double farthest_fix_from_datum_m_ = 0.0;
   std::string last_mount_error_;
 };
 

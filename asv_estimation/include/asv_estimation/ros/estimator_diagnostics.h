@@ -13,11 +13,13 @@ namespace asv_estimation {
 
 class EstimatorDiagnostics {
  public:
-  /// Summary: ERROR while a mounting is missing; WARN while not initialized, or when measurements
+  /// Summary: ERROR when the filter diverged (and was reset) since the previous call, naming why,
+  /// or while a mounting is missing; WARN while not initialized, or when measurements
   /// were rejected as invalid or out of order, or the filter restarted on a new timeline, since
   /// the previous call (the message names them); OK otherwise. Then every counter as key/value:
   /// "<sensor> accepted | rejected invalid | rejected out of order | rejected gate | last NIS",
-  /// "messages dropped without mounting", "resets".
+  /// "messages dropped without mounting", "resets", "divergences", "gps fixes beyond the datum
+  /// bound".
   void fill(const EstimatorAdapter& adapter, diagnostic_updater::DiagnosticStatusWrapper* stat);
 
  private:
@@ -27,6 +29,8 @@ class EstimatorDiagnostics {
   };
   std::array<Seen, kSensorCount> seen_{};
   std::uint64_t seen_resets_ = 0;
+  std::uint64_t seen_divergences_ = 0;
+  std::uint64_t seen_beyond_datum_ = 0;
 };
 
 }  // namespace asv_estimation
