@@ -11,6 +11,8 @@ frontend:
 imu:
   max_specific_force_mps2: 196.1  # [m/s^2] |accel| above this (20 g) is rejected as absurd (default 196.1)
   max_angular_rate_radps: 20.0    # [rad/s] |gyro| above this is rejected as absurd (default 20.0)
+  gravity_check_s: 1.0            # [s] the mean specific force of the first this much IMU data must be about g and point up in base_link, else every IMU sample is refused (a wrong mounting in TF); 0 = off (default 1.0)
+  max_gravity_tilt_rad: 0.5       # [rad] how far from base_link's up it may point: no boat sits or rolls 29 deg on average (default 0.5)
   gyro_noise_density: 0.002         # [rad/s/sqrt(Hz)] gyro white noise (default 0.002)
   accel_noise_density: 0.02         # [m/s^2/sqrt(Hz)] accelerometer white noise (default 0.02)
   gyro_bias_random_walk: 2.0e-5     # [rad/s^2/sqrt(Hz)] (default 2e-5)

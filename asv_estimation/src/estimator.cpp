@@ -280,12 +280,47 @@ bool Estimator::addImu(const ImuSample& imu) {
                      imu.specific_force_frd.allFinite() &&
                      imu.specific_force_frd.norm() <= frontend_.max_specific_force_mps2 &&
                      imu.angular_velocity_frd.norm() <= frontend_.max_angular_rate_radps;
+  if (valid && !gravityCheck(imu)) {
+    ++mutableCounters(Sensor::kImu).rejected_invalid;
+    return false;
+  }
   if (!admit(Sensor::kImu, imu.stamp, valid)) return false;
   Pending p;
   p.sensor = Sensor::kImu;
   p.imu = imu;
   enqueue(imu.stamp, std::move(p));
   return true;
+}
+
+bool Estimator::gravityCheck(const ImuSample& imu) {
+  if (!imu_refusal_.empty()) return false;
+  if (gravity_checked_ || frontend_.gravity_check_s <= 0.0) return true;
+  if (gravity_samples_ == 0) gravity_check_from_s_ = imu.stamp;
+  gravity_sum_frd_ += imu.specific_force_frd;
+  ++gravity_samples_;
+  if (imu.stamp - gravity_check_from_s_ < frontend_.gravity_check_s || gravity_samples_ < 2)
+    return true;
+  gravity_checked_ = true;
+  // At rest and on average underway the accelerometer measures the reaction to gravity: up,
+  // -z in FRD, about g. Waves and turns average out over the window; a mounting rotated in TF
+  // (an IMU stamped in base_link but mounted on its side) does not.
+  constexpr double kStandardGravityMps2 = 9.80665;
+  const Eigen::Vector3d mean = gravity_sum_frd_ / gravity_samples_;
+  const double tilt = std::acos(std::max(-1.0, std::min(1.0, -mean.z() / mean.norm())));
+  std::ostringstream why;
+  if (!(mean.norm() > 0.5 * kStandardGravityMps2 && mean.norm() < 1.5 * kStandardGravityMps2)) {
+    why << "mean specific force over the first " << frontend_.gravity_check_s << " s is "
+        << mean.norm() << " m/s^2, not about g: the accelerometer (or its units) is wrong";
+  } else if (!(tilt <= frontend_.max_gravity_tilt_rad)) {
+    why << "mean specific force over the first " << frontend_.gravity_check_s << " s points "
+        << tilt << " rad from base_link's up (imu.max_gravity_tilt_rad "
+        << frontend_.max_gravity_tilt_rad << "): the IMU's mounting in TF is wrong";
+  }
+  if (why.str().empty()) return true;
+  imu_refusal_ = why.str();
+  // Whatever was initialized from the refused samples is void.
+  if (initialized()) reset();
+  return false;
 }
 
 bool Estimator::addGps(const GpsSample& gps) {

@@ -33,6 +33,8 @@ FrontendParams loadFrontendParams(asv_common::StrictConfig& c) {
   p.max_position_std_m = c.getDouble("frontend.max_position_std_m", 0.01, 1.0e6);
   p.max_consecutive_gated = c.getInt("frontend.max_consecutive_gated", 1, 1000000);
   p.max_specific_force_mps2 = c.getDouble("imu.max_specific_force_mps2", 1.0, 1000.0);
+  p.gravity_check_s = c.getDouble("imu.gravity_check_s", 0.0, 60.0);
+  p.max_gravity_tilt_rad = c.getDouble("imu.max_gravity_tilt_rad", 0.01, M_PI);
   p.max_angular_rate_radps = c.getDouble("imu.max_angular_rate_radps", 0.1, 100.0);
   p.gps_gate_chi2 = c.getDouble("gps.gate_chi2", 1e-3, kInf);
   p.gps_min_variance_m2 = c.getDouble("gps.min_variance_m2", 0.0, 1e4);

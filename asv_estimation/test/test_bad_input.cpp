@@ -735,6 +735,93 @@ TEST(Divergence, AccelerometerFaultInAGpsOutageExceedsTheSpeedBoundOfIc) {
   expectDetectedAndRecovered(r, "above frontend.max_speed_mps", kInjectS + 2.0, kInjectS + 5.0);
 }
 
+// ---------------------------------------------------------------------------------------------
+// Start-up gravity check: an IMU whose mounting in TF is wrong, or whose accelerations are not in
+// m/s^2, is refused as a whole, naming the mounting, instead of tilting the filters.
+
+struct RefusalRun {
+  std::string refusal, status_refusal, diagnostics_message;
+  int diagnostics_level = -1;
+  std::uint64_t imu_accepted = 0, imu_invalid = 0, imu_messages = 0;
+};
+
+RefusalRun runWithImu(const std::string& kind, const std::function<void(sensor_msgs::Imu*)>& edit) {
+  const SyntheticRun& run = syntheticRun();
+  EstimatorAdapter adapter(kind, configFile(kind), mounts());
+  for (const Message& original : run.messages) {
+    Message m = original;
+    if (m.sensor == Sensor::kImu) edit(&m.imu);
+    feed(&adapter, m);
+  }
+  adapter.flush();
+  RefusalRun out;
+  out.refusal = adapter.imuRefusal();
+  out.status_refusal = adapter.status(ros::Time(kEpochS))->imu_refused;
+  EstimatorDiagnostics diagnostics;
+  diagnostic_updater::DiagnosticStatusWrapper stat;
+  diagnostics.fill(adapter, &stat);
+  out.diagnostics_level = stat.level;
+  out.diagnostics_message = stat.message;
+  out.imu_accepted = adapter.filter().counters(Sensor::kImu).accepted;
+  out.imu_invalid = adapter.filter().counters(Sensor::kImu).rejected_invalid;
+  for (const Message& m : run.messages) out.imu_messages += m.sensor == Sensor::kImu;
+  return out;
+}
+
+void expectRefused(const RefusalRun& r, const std::string& reason_part) {
+  EXPECT_NE(r.refusal.find(reason_part), std::string::npos) << r.refusal;
+  EXPECT_NE(r.refusal.find("(TF base_link -> imu_link)"), std::string::npos) << r.refusal;
+  EXPECT_EQ(r.status_refusal, r.refusal);
+  EXPECT_EQ(r.diagnostics_level, diagnostic_msgs::DiagnosticStatus::ERROR);
+  EXPECT_EQ(r.diagnostics_message.rfind("IMU refused: " + r.refusal, 0), 0u)
+      << r.diagnostics_message;
+  // The first second (imu.gravity_check_s) of samples went in before the verdict; none after.
+  EXPECT_GT(r.imu_invalid, r.imu_messages * 9 / 10);
+  EXPECT_LT(r.imu_accepted, r.imu_messages / 10);
+}
+
+TEST(GravityCheck, AnImuMountedOnItsSideButStampedInItsFrameWithoutTheRotationIsRefused) {
+  // The IMU is rolled 90 deg on the hull while TF says imu_link is aligned with base_link: its
+  // readings are the base_link vectors rotated by R_x(-90 deg), gravity's reaction along +y.
+  for (const std::string kind : {"ic", "mb3d", "mbcf"}) {
+    SCOPED_TRACE(kind);
+    const RefusalRun r = runWithImu(kind, [](sensor_msgs::Imu* imu) {
+      const Eigen::Matrix3d r_sensor_base =
+          Eigen::AngleAxisd(-M_PI_2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+      const Eigen::Vector3d f =
+          r_sensor_base * Eigen::Vector3d(imu->linear_acceleration.x, imu->linear_acceleration.y,
+                                          imu->linear_acceleration.z);
+      const Eigen::Vector3d w =
+          r_sensor_base * Eigen::Vector3d(imu->angular_velocity.x, imu->angular_velocity.y,
+                                          imu->angular_velocity.z);
+      imu->linear_acceleration.x = f.x();
+      imu->linear_acceleration.y = f.y();
+      imu->linear_acceleration.z = f.z();
+      imu->angular_velocity.x = w.x();
+      imu->angular_velocity.y = w.y();
+      imu->angular_velocity.z = w.z();
+    });
+    expectRefused(r, "rad from base_link's up (imu.max_gravity_tilt_rad 0.5)");
+  }
+}
+
+TEST(GravityCheck, AccelerationsInGInsteadOfMetresPerSecondSquaredAreRefused) {
+  const RefusalRun r = runWithImu("mbcf", [](sensor_msgs::Imu* imu) {
+    imu->linear_acceleration.x /= 9.80665;
+    imu->linear_acceleration.y /= 9.80665;
+    imu->linear_acceleration.z /= 9.80665;
+  });
+  expectRefused(r, "not about g: the accelerometer (or its units) is wrong");
+}
+
+TEST(GravityCheck, TheRightMountingPasses) {
+  for (const std::string kind : {"ic", "mb3d", "mbcf"}) {
+    const RefusalRun r = runWithImu(kind, [](sensor_msgs::Imu*) {});
+    EXPECT_EQ(r.refusal, "") << kind;
+    EXPECT_EQ(r.imu_invalid, 0u) << kind;
+  }
+}
+
 TEST(BadInputSetup, ShippedConfigsUseTheDatumOfTheSyntheticRun) {
   // The messages are written with OutputParams' default datum; the shipped files must agree.
   for (const std::string kind : {"ic", "mb3d", "mbcf"}) {

@@ -603,6 +603,9 @@ ProcessSummary BagProcessor::run() {
     if (!f.adapter->mounted())
       throw std::runtime_error(f.name + ": a sensor mounting is missing in /tf_static (" +
                                f.adapter->lastMountError() + ")");
+    if (!f.adapter->imuRefusal().empty())
+      throw std::runtime_error(f.name +
+                               ": every IMU sample was refused: " + f.adapter->imuRefusal());
     if (f.adapter->fixesBeyondDatumBound() > 0 &&
         f.adapter->filter().counters(asv_estimation::Sensor::kGps).accepted == 0) {
       std::ostringstream why;

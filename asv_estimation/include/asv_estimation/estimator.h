@@ -91,6 +91,9 @@ class Estimator {
     std::string reason;
   };
   std::uint64_t divergences() const { return divergences_; }
+  /// Why the IMU is refused ("" while it is not): the start-up gravity check failed (see
+  /// FrontendParams::gravity_check_s); every IMU sample is then counted invalid.
+  const std::string& imuRefusal() const { return imu_refusal_; }
   /// The first kDivergencesLogged divergences (the count goes on).
   const std::vector<Divergence>& divergenceLog() const { return divergence_log_; }
   static constexpr std::size_t kDivergencesLogged = 20;
@@ -346,6 +349,8 @@ class Estimator {
   bool admit(Sensor sensor, double stamp, bool valid);
   /// The divergence test of a released measurement (see Divergence); resets the filter.
   void checkHealth(Sensor sensor, double stamp);
+  /// Start-up gravity check of one valid IMU sample; false once the IMU is refused.
+  bool gravityCheck(const ImuSample& imu);
   /// Why the current state has diverged, or "" (see Divergence).
   std::string divergenceReason() const;
   void enqueue(double stamp, Pending&& pending);
@@ -369,6 +374,11 @@ class Estimator {
   std::vector<Divergence> divergence_log_;
   int imu_since_health_check_ = 0;
   std::array<int, kSensorCount> consecutive_gated_{};  // gated in a row per sensor
+  std::string imu_refusal_;
+  bool gravity_checked_ = false;
+  double gravity_check_from_s_ = 0.0;  // [s] stamp of the first IMU sample of the check
+  Eigen::Vector3d gravity_sum_frd_ = Eigen::Vector3d::Zero();  // [m/s^2] sum of specific forces
+  int gravity_samples_ = 0;
   bool compass_repeats_ = false;  // the released compass reading equals the previous one
   double last_released_compass_heading_ = 0.0;  // [rad] the previous released compass reading
   int consecutive_gps_gated_ = 0;               // GPS fixes gated in a row (see gateGps)

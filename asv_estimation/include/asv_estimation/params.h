@@ -19,9 +19,14 @@ struct FrontendParams {
   double max_time_jump_s = 2.0;    // [s] a larger forward gap resets the filter
   // Divergence (Estimator::divergences): an initialized filter whose state passes one of these
   // bounds is reset, counted and reported, never published as an estimate.
-  double max_speed_mps = 30.0;             // [m/s] estimated speed above this (no surface vessel's)
-  double max_position_std_m = 1.0e4;       // [m] position standard deviation above this
-  int max_consecutive_gated = 50;          // compass or map fixes gated in a row (GPS: see gateGps)
+  double max_speed_mps = 30.0;        // [m/s] estimated speed above this (no surface vessel's)
+  double max_position_std_m = 1.0e4;  // [m] position standard deviation above this
+  int max_consecutive_gated = 50;     // compass or map fixes gated in a row (GPS: see gateGps)
+  // Start-up gravity check: the mean specific force over the first gravity_check_s of IMU data
+  // must point within max_gravity_tilt_rad of body up and be about g, else the mounting (or the
+  // accelerometer) is wrong and every IMU sample is refused.
+  double gravity_check_s = 1.0;       // [s]
+  double max_gravity_tilt_rad = 0.5;  // [rad] (29 deg: no boat sits or rolls that far on average)
   double max_specific_force_mps2 = 196.1;  // [m/s^2] |accel| above this (20 g) is absurd
   double max_angular_rate_radps = 20.0;    // [rad/s] |gyro| above this is absurd
   double gps_gate_chi2 = 16.27;            // [-] chi^2(3) at 99.9 %

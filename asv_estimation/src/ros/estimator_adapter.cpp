@@ -88,6 +88,11 @@ bool EstimatorAdapter::onImu(const sensor_msgs::Imu& msg) {
   return true;
 }
 
+std::string EstimatorAdapter::imuRefusal() const {
+  if (filter_->imuRefusal().empty()) return "";
+  return filter_->imuRefusal() + " (TF " + output_.base_frame_id + " -> " + imu_mount_.frame + ")";
+}
+
 bool EstimatorAdapter::onGps(const sensor_msgs::NavSatFix& msg) {
   if (!mount(&gps_mount_, msg.header.frame_id)) return false;
   filter_->setGpsLeverArm(frames::frdFromFlu(gps_mount_.t_base_sensor));
@@ -171,6 +176,7 @@ asv_msgs::EstimatorStatusPtr EstimatorAdapter::status(const ros::Time& stamp) co
   status->initialized = filter_->initialized();
   status->resets = filter_->resets();
   status->divergences = filter_->divergences();
+  if (!filter_->imuRefusal().empty()) status->imu_refused = imuRefusal();
   if (!filter_->divergenceLog().empty())
     status->last_divergence = filter_->divergenceLog().back().reason;
   for (std::size_t i = 0; i < kSensorCount; ++i) {

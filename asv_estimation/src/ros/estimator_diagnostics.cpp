@@ -52,7 +52,10 @@ void EstimatorDiagnostics::fill(const EstimatorAdapter& adapter,
   seen_divergences_ = filter.divergences();
   const std::string suffix = news.empty() ? "" : "; since last report: " + news;
 
-  if (!diverged.empty()) {
+  if (!adapter.imuRefusal().empty()) {
+    stat->summary(diagnostic_msgs::DiagnosticStatus::ERROR,
+                  "IMU refused: " + adapter.imuRefusal() + suffix);
+  } else if (!diverged.empty()) {
     stat->summary(diagnostic_msgs::DiagnosticStatus::ERROR,
                   "diverged and reset: " + diverged + suffix);
   } else if (!adapter.mounted()) {

@@ -75,6 +75,8 @@ class EstimatorAdapter {
   /// Messages dropped because their sensor's mounting was unknown.
   std::uint64_t unmountedDrops() const { return unmounted_drops_; }
   const std::string& lastMountError() const { return last_mount_error_; }
+  /// Why every IMU sample is refused, naming the mounting to check; "" while it is not.
+  std::string imuRefusal() const;
   /// GPS fixes refused for lying farther than world_frame.max_datum_distance_m from the datum
   /// (also counted invalid by the filter), and the farthest of them [m].
   std::uint64_t fixesBeyondDatumBound() const { return fixes_beyond_datum_; }

@@ -13,7 +13,8 @@ namespace asv_estimation {
 
 class EstimatorDiagnostics {
  public:
-  /// Summary: ERROR when the filter diverged (and was reset) since the previous call, naming why,
+  /// Summary: ERROR while the IMU is refused (the start-up gravity check failed), when the
+  /// filter diverged (and was reset) since the previous call, naming why,
   /// or while a mounting is missing; WARN while not initialized, or when measurements
   /// were rejected as invalid or out of order, or the filter restarted on a new timeline, since
   /// the previous call (the message names them); OK otherwise. Then every counter as key/value:
