@@ -1,5 +1,6 @@
 #include "bag_processor.h"
 
+#include <asv_common/bag_errors.h>
 #include <asv_common/strict_config.h>
 #include <asv_msgs/CompassHeading.h>
 #include <asv_msgs/EncoderAngle.h>
@@ -185,7 +186,7 @@ ProcessSummary BagProcessor::run() {
   try {
     input.open(o.input_bag, rosbag::bagmode::Read);
   } catch (const rosbag::BagException& e) {
-    throw std::runtime_error("cannot read bag " + o.input_bag + ": " + e.what());
+    throw std::runtime_error(asv_common::bagReadError("cannot read bag", o.input_bag, e.what()));
   }
 
   // ---- What the bag holds, and refusal of what it cannot be processed without.

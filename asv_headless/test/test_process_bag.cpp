@@ -340,6 +340,34 @@ TEST_F(ProcessBag, RefusesFixesFarFromTheDatumNamingTheKey) {
   EXPECT_NE(out.find("datum_latitude_deg"), std::string::npos) << out;
 }
 
+TEST_F(ProcessBag, ABagCutShortGetsTheReindexHint) {
+  // The first 20 MB of the mission: what a recorder killed part way leaves (no index).
+  const std::string cut = kWork + "/cut_short.bag";
+  {
+    std::ifstream in(kWork + "/mission.bag", std::ios::binary);
+    std::vector<char> head(20u << 20);
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    ASSERT_EQ(in.gcount(), static_cast<std::streamsize>(head.size()));
+    std::ofstream(cut, std::ios::binary).write(head.data(), in.gcount());
+  }
+  const std::string dir = kWork + "/cut_short";
+  EXPECT_EQ(run(std::string(PROCESS_BAG_EXECUTABLE) + " --quiet --config " + config() +
+                " --input " + cut + " --output " + dir + " > " + dir + ".txt 2>&1"),
+            1);
+  const std::string out = readFile(dir + ".txt");
+  EXPECT_NE(out.find("cannot read bag " + cut), std::string::npos) << out;
+  EXPECT_NE(out.find("`rosbag reindex " + cut + "`"), std::string::npos) << out;
+  // The hint holds: reindexed, the first 43 s of the mission are processed.
+  ASSERT_EQ(run("rosbag reindex " + cut + " > " + dir + "_reindex.txt 2>&1"), 0)
+      << readFile(dir + "_reindex.txt");
+  EXPECT_TRUE(std::ifstream(kWork + "/cut_short.orig.bag").good());
+  EXPECT_EQ(run(std::string(PROCESS_BAG_EXECUTABLE) + " --quiet --config " + config() +
+                " --input " + cut + " --output " + dir + " > " + dir + ".txt 2>&1"),
+            0)
+      << readFile(dir + ".txt");
+  EXPECT_TRUE(std::ifstream(dir + "/summary.md").good());
+}
+
 TEST(ProcessBagInput, RefusesABagWithoutGpsNamingTheTopic) {
   const std::string dir = kWork + "_refuse";
   ASSERT_EQ(run("rm -rf " + dir + " && mkdir -p " + dir), 0);

@@ -10,6 +10,7 @@
 // DIR/metrics.csv and DIR/evaluation.md. Figures: plot_evaluation.py DIR. The GPS baseline is
 // judged at base_link: the antenna's mounting comes from the bag's /tf_static (a direct
 // base_link -> antenna transform) unless --gps-lever-arm gives it.
+#include <asv_common/bag_errors.h>
 #include <geometry_msgs/PointStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <rosbag/bag.h>
@@ -135,7 +136,8 @@ int main(int argc, char** argv) {
     try {
       bag.open(path, rosbag::bagmode::Read);
     } catch (const rosbag::BagException& e) {
-      std::cerr << "evaluate: cannot read bag " << path << ": " << e.what() << "\n";
+      std::cerr << "evaluate: " << asv_common::bagReadError("cannot read bag", path, e.what())
+                << "\n";
       return 1;
     }
     std::vector<std::string> topics{"/ground_truth/odometry", "/ground_truth/prism", "/gps/fix",

@@ -1,5 +1,7 @@
 #include "bag_input.h"
 
+#include <asv_common/bag_errors.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -161,7 +163,7 @@ AssemblerCounters assembleBag(const BagAssemblyOptions& options,
   try {
     bag.open(options.bag_path, rosbag::bagmode::Read);
   } catch (const rosbag::BagException& e) {
-    throw BagInputError("cannot read bag " + options.bag_path + ": " + e.what());
+    throw BagInputError(asv_common::bagReadError("cannot read bag", options.bag_path, e.what()));
   }
   LaserAssembler core(options.config);
   const NodeOptions& frames = options.node_options;
@@ -216,7 +218,8 @@ AssemblerCounters assembleBag(const BagAssemblyOptions& options,
         try {
           odometry_bag.open(source.odometry_bag, rosbag::bagmode::Read);
         } catch (const rosbag::BagException& e) {
-          throw BagInputError("cannot read odometry bag " + source.odometry_bag + ": " + e.what());
+          throw BagInputError(
+              asv_common::bagReadError("cannot read odometry bag", source.odometry_bag, e.what()));
         }
       }
       const std::string& odometry_path =

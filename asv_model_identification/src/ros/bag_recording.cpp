@@ -1,5 +1,6 @@
 #include "bag_recording.h"
 
+#include <asv_common/bag_errors.h>
 #include <asv_estimation/boat_model.h>
 #include <asv_estimation/frames.h>
 #include <asv_estimation/so3.h>
@@ -49,7 +50,7 @@ Recording readTruthRecording(const std::string& bag_path,
   try {
     bag.open(bag_path, rosbag::bagmode::Read);
   } catch (const std::exception& e) {
-    throw IdentificationError("cannot open bag " + bag_path + ": " + e.what());
+    throw IdentificationError(asv_common::bagReadError("cannot open bag", bag_path, e.what()));
   }
   Recording recording;
   try {
@@ -91,7 +92,7 @@ Recording readTruthRecording(const std::string& bag_path,
       }
     }
   } catch (const std::exception& e) {
-    throw IdentificationError("cannot read bag " + bag_path + ": " + e.what());
+    throw IdentificationError(asv_common::bagReadError("cannot read bag", bag_path, e.what()));
   }
   if (r.odometry_messages == 0) {
     throw IdentificationError(bag_path + " has no " + std::string(kOdometryTopic) +
