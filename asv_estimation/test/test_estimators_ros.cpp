@@ -6,6 +6,7 @@
 #include <asv_msgs/CompassHeading.h>
 #include <asv_msgs/EstimatorStatus.h>
 #include <asv_msgs/ThrusterCommand.h>
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
@@ -54,6 +55,7 @@ struct Listener {
   std::map<std::string, int> count;
   std::map<std::string, bool> initialized;
   std::map<std::string, asv_msgs::EstimatorStatus> status;
+  std::map<std::string, int> diagnostics;  // /diagnostics entries per estimator
 };
 
 TEST(Estimators, AllThreePublishOdometryInRep103Frames) {
@@ -74,6 +76,14 @@ TEST(Estimators, AllThreePublishOdometryInRep103Frames) {
           listener.status[name] = *m;
         }));
   }
+  subs.push_back(nh.subscribe<diagnostic_msgs::DiagnosticArray>(
+      "/diagnostics", 50, [&listener](const diagnostic_msgs::DiagnosticArrayConstPtr& m) {
+        std::lock_guard<std::mutex> lock(listener.mutex);
+        for (const auto& s : m->status)
+          for (const std::string name : {"ic", "mb3d", "mbcf"})
+            if (s.name.find(name + " estimator") != std::string::npos) ++listener.diagnostics[name];
+      }));
+  const ros::WallTime listening_from = ros::WallTime::now();
   ros::Publisher imu_pub = nh.advertise<sensor_msgs::Imu>("/imu/data", 100);
   ros::Publisher gps_pub = nh.advertise<sensor_msgs::NavSatFix>("/gps/fix", 10);
   ros::Publisher compass_pub = nh.advertise<asv_msgs::CompassHeading>("/compass/heading", 10);
@@ -148,9 +158,13 @@ TEST(Estimators, AllThreePublishOdometryInRep103Frames) {
   }
   ros::Duration(1.5).sleep();  // one more status period
 
+  const double listened_s = (ros::WallTime::now() - listening_from).toSec();
   std::lock_guard<std::mutex> lock(listener.mutex);
   for (const std::string name : {"ic", "mb3d", "mbcf"}) {
     SCOPED_TRACE(name);
+    // At output.status_period_s (1 s): every period, not every other one (the updater's own
+    // rate limit dropped ~40 %). One period of slack for the start and the end.
+    EXPECT_GE(listener.diagnostics[name], static_cast<int>(listened_s) - 1) << listened_s << " s";
     EXPECT_EQ(listener.status[name].divergences, 0u) << listener.status[name].last_divergence;
     ASSERT_GT(listener.count[name], 100) << "odometry of " << name << " not published";
     EXPECT_TRUE(listener.initialized[name]);

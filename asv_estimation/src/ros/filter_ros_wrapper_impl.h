@@ -200,7 +200,9 @@ struct FilterRosWrapper<FilterT>::Impl {
   void onStatusTimer(const ros::TimerEvent&) {
     std::lock_guard<std::mutex> lock(mutex);
     status_pub.publish(adapter->status(ros::Time::now()));
-    diagnostics.update();
+    // update() publishes only once its own period has elapsed; on this timer of the same period
+    // half the calls land just short of it (0.6 Hz measured): this timer is the period.
+    diagnostics.force_update();
   }
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
