@@ -117,6 +117,18 @@ asv_map_anchoring::AnchorRecord readMapAnchor(const std::string& path, const std
 
 /// The base_link positions [m] (map frame) the pose graph gave the session's sweeps, one per
 /// sweep: `t,x,y,z` (score_map reads it like registrations.csv).
+/// The kind of a rejection for the summary's tally: its first clause ("too little overlap"), and
+/// for a failed relocalisation search the cause too ("relocalization: ambiguous", "...: none of
+/// 49 priors ... registers"), the one line that tells a new user why a session never found the
+/// earlier map.
+std::string rejectionKind(const std::string& reason) {
+  const std::string search = "relocalization: ";
+  const std::size_t at = reason.find(search);
+  if (at == std::string::npos) return reason.substr(0, reason.find(':'));
+  const std::size_t from = at + search.size();
+  return reason.substr(at, reason.find(':', from) - at);
+}
+
 std::string sweepPosesCsv(const asv_map_maintenance::SessionOptimisation& r) {
   std::ostringstream csv;
   csv << "t,x,y,z\n" << std::setprecision(17);
@@ -404,7 +416,7 @@ ProcessSummary BagProcessor::run() {
       if (!out.registration.accepted) {
         ++registrations_rejected;
         if (out.extended_unregistered) ++sweeps_extending;
-        ++rejection_reasons[out.registration.reason.substr(0, out.registration.reason.find(':'))];
+        ++rejection_reasons[rejectionKind(out.registration.reason)];
         continue;
       }
       ++registrations_accepted;

@@ -111,7 +111,7 @@ pose_source:                    # error model of the poses the sweeps were assem
   walk_rotation_rad_per_sqrt_s: 0.002 # [rad/sqrt(s)]; default 0.002
 
 pose_graph:                     # the session's sweep poses optimised together, the map rebuilt at them
-  enabled: false                # at the end of a session (process_bag; the node's save_map) and every max_sweeps; default false (not yet shown to improve the seeds table)
+  enabled: false                # at the end of a session (process_bag; the node's save_map) and every max_sweeps; default false: on the seeds table it cuts the points on no surface from 17.9 to 5.8 % (median of 21 runs) at the same SA, but holds ~2 MB per sweep (285 MB per 600 s) and 11 s per session (docs/results.md)
   registration_floor_m: 0.05          # [m] added to a registration's std (ICP's own says mm, a sweep is distorted by cm); default 0.05
   registration_floor_rad: 0.002       # [rad]; default 0.002
   sweep_neighbours: 2                 # [-] each sweep is registered to this many sweeps before it (0 = to the earlier map only); default 2

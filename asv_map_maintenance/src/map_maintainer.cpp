@@ -395,6 +395,10 @@ void MapMaintainer::holdSweep(const Sweep& sweep, const Eigen::Isometry3d& prior
 void MapMaintainer::finishHeld(const SweepOutcome& out, const Eigen::Isometry3d& prior_pose) {
   held_.back().online_correction = out.corrected_pose * prior_pose.inverse();
   held_.back().online_accepted = out.registration.accepted;
+  using Entry = HeldSweep::Entry;
+  held_.back().online_entry = out.inserted || out.map_initialised ? Entry::kInserted
+                              : out.extended_unregistered         ? Entry::kExtended
+                                                                  : Entry::kNone;
   if (held_.size() >= static_cast<std::size_t>(params_.pose_graph_max_sweeps)) optimiseSession();
 }
 
@@ -472,8 +476,17 @@ void MapMaintainer::rebuildFromHeld(const PoseGraphSolution& solution,
   *map_ = window_start_map_ ? *window_start_map_ : PointMap(params_.map, params_.map_filters);
   map_->metadata() = metadata;
   for (std::size_t i = 0; i < held_.size(); ++i) {
+    // The online rules decide what enters (see HeldSweep::Entry): re-inserting every sweep put
+    // the points and see-throughs of a session that never found the earlier map into it at the
+    // pose source's poses (SA 81-84 % in the chains of the seeds table).
+    if (held_[i].online_entry == HeldSweep::Entry::kNone) continue;
     const Eigen::Isometry3d T = correctionTransform(solution.corrections[i], nodes[i].position_m);
     transformSweep(T, &held_[i].sweep);
+    if (held_[i].online_entry == HeldSweep::Entry::kExtended) {
+      map_->addPoints(held_[i].sweep.points, held_[i].sweep.stamp_s, params_.dynamic.prior_dynamic);
+      map_->rebuildIndexIfStale();
+      continue;
+    }
     SweepOutcome ignored;
     insertSweep(&held_[i].sweep, &ignored);
   }

@@ -444,6 +444,34 @@ TEST(MapMaintainer, PoseGraphRebuildsTheSessionAtOptimisedPoses) {
   std::remove(path.c_str());
 }
 
+TEST(MapMaintainer, PoseGraphReinsertsOnlyWhatEnteredTheMapOnline) {
+  // A session that never finds the earlier map (its prior 25 m off, no relocalisation search):
+  // online nothing of it enters the map, and the rebuild at the graph's poses must not put it in
+  // either (it re-inserted every held sweep, points and see-throughs, at the pose source's poses).
+  MapMaintenanceParams p;
+  const std::string path = ::testing::TempDir() + "asv_pose_graph_unlocalised.pcd";
+  ASSERT_TRUE(saveEarlierSessionMap(p, path));
+  MapMaintenanceParams q = p;
+  q.pose_graph.enabled = true;
+  q.relocalization.enabled = false;
+  MapMaintainer mm(q);
+  mm.loadMap(path);
+  const std::vector<float> earlier_p = mm.map().pDynamic();
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Isometry3d truth = pose(0.04 * k, {0.8 * k, 0.4 * k, 0});
+    const Eigen::Isometry3d prior = pose(0.04 * k, truth.translation() + Eigen::Vector3d(25, 0, 0));
+    const SweepOutcome out =
+        mm.processSweep(assembledSweep(truth, prior, 100.0 + 2 * k, 50 + k), prior);
+    ASSERT_TRUE(out.processed);
+    EXPECT_FALSE(out.registration.accepted);
+  }
+  EXPECT_EQ(mm.map().pDynamic(), earlier_p);
+  mm.optimiseSession();
+  EXPECT_EQ(mm.map().size(), earlier_p.size());
+  EXPECT_EQ(mm.map().pDynamic(), earlier_p) << "P(dynamic) of the earlier map changed";
+  std::remove(path.c_str());
+}
+
 TEST(PointMap, SearchStructureKeptUntilEnoughChangeAndSizeBounded) {
   MapMaintenanceParams p;
   p.map.max_points = 3000;

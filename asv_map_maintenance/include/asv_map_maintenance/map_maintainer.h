@@ -139,6 +139,10 @@ class MapMaintainer {
     Eigen::Isometry3d prior_pose = Eigen::Isometry3d::Identity();
     Eigen::Isometry3d online_correction = Eigen::Isometry3d::Identity();
     bool online_accepted = false;
+    // How it entered the map online, the way it enters again at the optimised pose: a sweep kept
+    // out (rejected, or accepted with free directions) stays out, one merged unregistered at the
+    // prior (unexplored shore) adds points without a dynamic update.
+    enum class Entry { kNone, kInserted, kExtended } online_entry = Entry::kNone;
   };
   std::vector<HeldSweep, Eigen::aligned_allocator<HeldSweep>> held_;
   /// The map before the held sweeps (null: they started an empty map).
