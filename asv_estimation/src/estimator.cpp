@@ -77,15 +77,12 @@ bool Estimator::admit(Sensor sensor, double stamp, bool valid) {
       // The model cannot bridge the gap (or the time went backwards): finish what is queued,
       // then start over at the next fix of the new timeline.
       release(std::numeric_limits<double>::infinity());
-      reset();
+      restartFilter();
       ++resets_;
-      motion_history_.clear();
       last_stamp_.fill(kNaN);
       newest_stamp_ = kNaN;
       released_until_ = kNaN;
       timeline_candidates_ = 0;
-      consecutive_gps_gated_ = 0;
-      consecutive_gated_.fill(0);
     }
   }
   const std::size_t index = static_cast<std::size_t>(sensor);
@@ -174,9 +171,13 @@ void Estimator::checkHealth(Sensor sensor, double stamp) {
   if (why.empty()) return;
   // A diverged state is not an estimate: start over from the next fixes, as after a new
   // timeline, and say so (status, diagnostics, the headless summary).
-  reset();
+  restartFilter();
   ++divergences_;
   if (divergence_log_.size() < kDivergencesLogged) divergence_log_.push_back({stamp, why});
+}
+
+void Estimator::restartFilter() {
+  reset();
   motion_history_.clear();
   consecutive_gated_.fill(0);
   consecutive_gps_gated_ = 0;
@@ -319,7 +320,7 @@ bool Estimator::gravityCheck(const ImuSample& imu) {
   if (why.str().empty()) return true;
   imu_refusal_ = why.str();
   // Whatever was initialized from the refused samples is void.
-  if (initialized()) reset();
+  if (initialized()) restartFilter();
   return false;
 }
 

@@ -347,6 +347,9 @@ class Estimator {
     Eigen::Vector3d motion_ned;
   };
   bool admit(Sensor sensor, double stamp, bool valid);
+  /// Back to uninitialized with what the filter's state implied (late-fix motion, gated runs);
+  /// after a new timeline, a divergence or a refused IMU.
+  void restartFilter();
   /// The divergence test of a released measurement (see Divergence); resets the filter.
   void checkHealth(Sensor sensor, double stamp);
   /// Start-up gravity check of one valid IMU sample; false once the IMU is refused.
