@@ -23,6 +23,7 @@ add_library(${PROJECT_NAME}_core
   src/boat_model.cpp
   src/estimator.cpp
   src/geodesy.cpp
+  src/heading_alignment.cpp
   src/ic_filter.cpp
   src/mb3d_filter.cpp
   src/mbcf_filter.cpp

@@ -10,7 +10,7 @@ catkin_package(CATKIN_DEPENDS ${ASV_HEADLESS_DEPS})
 
 include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 
-add_executable(process_bag src/bag_processor.cpp src/process_bag.cpp)
+add_executable(process_bag src/bag_inputs.cpp src/bag_processor.cpp src/process_bag.cpp)
 target_link_libraries(process_bag ${catkin_LIBRARIES})
 add_dependencies(process_bag ${catkin_EXPORTED_TARGETS})
 
@@ -31,7 +31,8 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_process_bag test/test_process_bag.cpp)
   target_link_libraries(test_process_bag ${catkin_LIBRARIES} ${GTEST_MAIN_LIBRARIES})
   target_compile_definitions(test_process_bag PRIVATE
-    PROCESS_BAG_EXECUTABLE="$<TARGET_FILE:process_bag>")
+    PROCESS_BAG_EXECUTABLE="$<TARGET_FILE:process_bag>"
+    ASV_SHARED_DIR_DEFAULT="${CMAKE_CURRENT_SOURCE_DIR}/../../shared")
   add_dependencies(test_process_bag process_bag)
 
   # Issue 5: the paper's pole experiment on the simulated drift, estimators through process_bag.

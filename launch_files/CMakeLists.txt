@@ -11,6 +11,9 @@ if(CATKIN_ENABLE_TESTING)
   # Every shipped launch file must parse and name only packages and arguments that exist.
   roslaunch_add_file_check(launch/boat.launch)
   roslaunch_add_file_check(launch/boat.launch estimator:=all)
+  roslaunch_add_file_check(launch/boat.launch estimator:=all use_sim_time:=true
+    imu_topic:=/xsens/imu gps_topic:=/ublox/fix compass_topic:=/hdg thrusters_topic:=/cmd
+    scan_topic:=/hokuyo/scan encoder_topic:=/hokuyo/nod)
   roslaunch_add_file_check(launch/vessel_description.launch)
   roslaunch_add_file_check(launch/replay_bag.launch bag:=/tmp/none.bag)
   foreach(filter ic mb3d mbcf)

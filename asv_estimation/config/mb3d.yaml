@@ -36,6 +36,11 @@ model:
   torque_noise_density: 3.0              # [N m/sqrt(Hz)] unmodelled torque tau_e, waves of a few N m (default 3)
   max_thrust_n: 500.0                    # [N] |command| above this is rejected as absurd (default 500)
   command_timeout_s: 1.0                 # [s] thrust falls to zero without a fresh command (default 1.0)
+  thrust_commands: true                  # false = no thruster commands (another vessel's bag, no thrust log): the thrust becomes an unknown force estimated in the environment_force state (enabled then, random walk and prior raised to unknown_thrust's values times mass_kg) and commands are ignored; process_bag sets it false for a bag without the thrust topic (default true)
+  unknown_thrust:                        # the thrust as an unknown input, in accelerations so that one value suits any hull (used when thrust_commands is false)
+    accel_random_walk_mps2_per_sqrt_s: 0.2  # [m/s^2/sqrt(s)] how fast its horizontal acceleration may change: a 0.3 rad/s turn rotates a 1 m/s^2 thrust by 0.3 m/s^2 per s (default 0.2)
+    initial_accel_std_mps2: 0.5             # [m/s^2] prior std of each component at initialisation (default 0.5)
+    yaw_accel_noise_radps2_per_sqrt_hz: 0.1 # [rad/s^2/sqrt(Hz)] white yaw acceleration of differential thrust (MB3D's yaw rate; MBCF takes the gyro's) (default 0.1)
   thrusters:
     names: [port, starboard]                                 # names used in asv_msgs/ThrusterCommand
     positions_flu_m: [-1.1, 0.5, 0.0, -1.1, -0.5, 0.0]       # [m] x y z per thruster in base_link (FLU)

@@ -55,6 +55,7 @@ Matrix3d eulerRateEulerJacobian(double roll, double pitch, const Vector3d& w) {
 
 Mb3dFilter::Mb3dFilter(const Mb3dParams& params)
     : Estimator(params.frontend), params_(params), thrust_(params.model.command_timeout_s) {
+  carryUnknownThrustInEnvironmentForce(&params_.model, &params_.environment_force);
   enableMapFixes(params.map_fix, params.gps_offset);
 }
 
@@ -179,6 +180,10 @@ void Mb3dFilter::step(double dt) {
   const double qt = m.torque_noise_density * m.torque_noise_density * dt;
   covariance_.diagonal().segment<3>(kAngVel) +=
       qt * m.inertia_kgm2.cwiseProduct(m.inertia_kgm2).cwiseInverse();
+  if (!m.thrust_commands) {  // the unknown yaw moment of differential thrust
+    const double q_yaw = m.unknown_thrust_yaw_accel_noise_radps2_per_sqrt_hz;
+    covariance_(kAngVel + 2, kAngVel + 2) += q_yaw * q_yaw * dt;
+  }
   covariance_.diagonal().segment<3>(kBias).array() +=
       params_.gyro_bias_random_walk * params_.gyro_bias_random_walk * dt;
   addModelErrorNoise<kDim>(params_.environment_force, params_.damping_error, params_.gps_offset,

@@ -20,6 +20,7 @@ Vector3d linearDamping(const MbcfFilter::StateVector& y, const BoatModelParams& 
 
 MbcfFilter::MbcfFilter(const MbcfParams& params)
     : Estimator(params.frontend), params_(params), thrust_(params.model.command_timeout_s) {
+  carryUnknownThrustInEnvironmentForce(&params_.model, &params_.environment_force);
   enableMapFixes(params.map_fix, params.gps_offset);
 }
 

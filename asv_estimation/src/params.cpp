@@ -61,6 +61,13 @@ BoatModelParams loadBoatModelParams(asv_common::StrictConfig& c) {
   m.torque_noise_density = c.getDouble("model.torque_noise_density", 1e-6, 1e5);
   m.max_thrust_n = c.getDouble("model.max_thrust_n", 1.0, 1e5);
   m.command_timeout_s = c.getDouble("model.command_timeout_s", 0.01, 60.0);
+  m.thrust_commands = c.getBool("model.thrust_commands");
+  m.unknown_thrust_accel_random_walk_mps2_per_sqrt_s =
+      c.getDouble("model.unknown_thrust.accel_random_walk_mps2_per_sqrt_s", 0.0, 100.0);
+  m.unknown_thrust_initial_accel_std_mps2 =
+      c.getDouble("model.unknown_thrust.initial_accel_std_mps2", 1e-3, 100.0);
+  m.unknown_thrust_yaw_accel_noise_radps2_per_sqrt_hz =
+      c.getDouble("model.unknown_thrust.yaw_accel_noise_radps2_per_sqrt_hz", 0.0, 100.0);
   m.thrusters.clear();  // the configuration replaces the default geometry
   const std::vector<std::string> names = c.getStringVector("model.thrusters.names");
   const std::vector<double> positions =

@@ -2,11 +2,14 @@
 #include "asv_estimation/boat_model.h"
 #include "asv_estimation/frames.h"
 #include "asv_estimation/geodesy.h"
+#include "asv_estimation/heading_alignment.h"
 #include "asv_estimation/so3.h"
 
 #include <gtest/gtest.h>
 
 #include <proj.h>
+
+#include <random>
 
 namespace asv_estimation {
 namespace {
@@ -32,6 +35,66 @@ TEST(Frames, HeadingNorthIsEnuYawNinetyDegrees) {
   const Eigen::Quaterniond any(rotationFromEuler(0.3, -0.2, 2.5));
   EXPECT_NEAR(frames::nedFrdFromEnuFlu(frames::enuFluFromNedFrd(any)).angularDistance(any), 0.0,
               1e-12);
+}
+
+TEST(Frames, BaseYawFromARotatedSensorsOrientation) {
+  // The Husky recording's IMU: mounted yaw -pi/2, roll pi/2 (static_transform_publisher order).
+  const Eigen::Quaterniond q_base_imu = Eigen::AngleAxisd(-M_PI / 2.0, Eigen::Vector3d::UnitZ()) *
+                                        Eigen::AngleAxisd(M_PI / 2.0, Eigen::Vector3d::UnitX());
+  for (double yaw : {-3.0, -0.4, 0.0, 0.3, 2.5}) {
+    const Eigen::Quaterniond q_ref_base = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                                          Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitY()) *
+                                          Eigen::AngleAxisd(-0.08, Eigen::Vector3d::UnitX());
+    const Eigen::Quaterniond q_ref_imu = q_ref_base * q_base_imu;
+    // Roll and pitch move the x axis's projection a little: the yaw is that of the projection.
+    const Eigen::Vector3d x = q_ref_base * Eigen::Vector3d::UnitX();
+    EXPECT_NEAR(frames::baseYawFromSensorOrientation(q_ref_imu, q_base_imu),
+                std::atan2(x.y(), x.x()), 1e-12);
+    EXPECT_NEAR(std::remainder(frames::baseYawFromSensorOrientation(q_ref_imu, q_base_imu) - yaw,
+                               2.0 * M_PI),
+                0.0, 0.005);
+  }
+}
+
+// A vehicle driving loops at 1.2 m/s, fixes at 1 Hz with 1 m noise per axis, its yaw seen by an
+// AHRS whose reference is turned by a known offset (plus 1 deg of noise): the offset comes back.
+std::pair<std::vector<TimedPosition>, std::vector<TimedYaw>> loops(double offset_rad,
+                                                                   double speed_mps) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> gps_noise(0.0, 1.0), yaw_noise(0.0, 0.0175);
+  std::vector<TimedPosition> fixes;
+  std::vector<TimedYaw> yaw;
+  Eigen::Vector2d p = Eigen::Vector2d::Zero();
+  double heading = 0.2;
+  for (double t = 0.0; t < 400.0; t += 0.1) {
+    heading += 0.1 * (std::fmod(t, 100.0) < 60.0 ? 0.02 : -0.15);  // straight-ish legs and turns
+    p += 0.1 * speed_mps * Eigen::Vector2d(std::cos(heading), std::sin(heading));
+    yaw.push_back({t, std::remainder(heading - offset_rad + yaw_noise(rng), 2.0 * M_PI)});
+    if (std::fmod(t + 1e-9, 1.0) < 0.1)
+      fixes.push_back({t, p + Eigen::Vector2d(gps_noise(rng), gps_noise(rng)), 1.0});
+  }
+  return {fixes, yaw};
+}
+
+TEST(HeadingAlignment, RecoversTheReferenceOffsetFromTheGpsCourse) {
+  for (double offset : {-2.9, -0.7, 0.0, 1.2, 3.1}) {
+    const auto data = loops(offset, 1.2);
+    const HeadingAlignment a =
+        alignYawWithGpsCourse(data.first, data.second, HeadingAlignmentParams());
+    ASSERT_TRUE(a.ok) << a.error;
+    EXPECT_GT(a.chords, 100u);
+    EXPECT_NEAR(std::remainder(a.offset_rad - offset, 2.0 * M_PI), 0.0, 0.035) << offset;
+    EXPECT_LT(a.spread_rad, 0.25);
+  }
+}
+
+TEST(HeadingAlignment, RefusesARecordThatHardlyMoves) {
+  const auto data = loops(0.5, 0.2);  // 0.8 m per 4 s chord: within the GPS noise
+  const HeadingAlignment a =
+      alignYawWithGpsCourse(data.first, data.second, HeadingAlignmentParams());
+  EXPECT_FALSE(a.ok);
+  EXPECT_NE(a.error.find("does not move enough"), std::string::npos) << a.error;
+  EXPECT_FALSE(alignYawWithGpsCourse({}, {}, HeadingAlignmentParams()).ok);
 }
 
 TEST(Frames, OdometryConversionMovesPointsAndCovariances) {

@@ -7,8 +7,9 @@
 // "0 -0.3 0.52 yaw -pi/2 pitch 0 roll pi/2") is applied, q_ref_base = q_ref_imu * q_base_imu^-1,
 // and the yaw of base_link's x axis in the IMU's reference frame is taken. That reference frame
 // is the sensor's own (magnetic, unknown declination), so its yaw offset to ENU is aligned once
-// with the GPS course over the first 60 s of driving (circular median of chords >= 3 m over 4 s),
-// as one would calibrate a compass; the offset is printed. No other tuning: the shipped ic.yaml is
+// with the GPS course over the first 60 s of driving (alignYawWithGpsCourse, the alignment
+// process_bag's inputs.imu_heading_reference gps_course uses over the whole bag), as one would
+// calibrate a compass; the offset is printed. No other tuning: the shipped ic.yaml is
 // used with only the local datum moved to the first fix (Zurich's would tilt the tangent plane).
 // The GPS antenna's position on the Husky is not given: its mounting is taken at base_link.
 #include <asv_evaluation/metrics.h>
@@ -30,6 +31,7 @@
 #include <sstream>
 #include <vector>
 
+#include "asv_estimation/heading_alignment.h"
 #include "bag_replay.h"
 
 namespace asv_estimation {
@@ -87,15 +89,6 @@ struct Stamped {
   double t, value;
 };
 
-double circularMedian(std::vector<double> angles) {
-  // Median of the angles unwrapped around their circular mean (they are within +-90 deg of it).
-  double s = 0.0, c = 0.0;
-  for (double a : angles) s += std::sin(a), c += std::cos(a);
-  const double mean = std::atan2(s, c);
-  for (double& a : angles) a = mean + std::remainder(a - mean, 2.0 * M_PI);
-  return ae::quantile(angles, 0.5);
-}
-
 TEST(RegressionReal, HuskyIcFollowsGpsSmoothlyWithoutPilingUpRejections) {
   const std::string path = huskyBag();
   if (!std::ifstream(path).good())
@@ -137,24 +130,20 @@ TEST(RegressionReal, HuskyIcFollowsGpsSmoothlyWithoutPilingUpRejections) {
     ASSERT_TRUE(ic.adapter->worldPosition(fix, &s.position));
     gps.append(s);
   }
-  // Yaw offset IMU reference -> ENU from the GPS course while driving.
-  std::vector<double> offsets;
+  // Yaw offset IMU reference -> ENU from the GPS course while driving (the first 60 s).
+  std::vector<TimedPosition> early_fixes;
   const auto& g = gps.samples();
-  for (std::size_t k = 0, j = 0; k < g.size() && g[k].t < g.front().t + 60.0; ++k) {
-    while (j < g.size() && g[j].t < g[k].t + 4.0) ++j;
-    if (j >= g.size()) break;
-    const Eigen::Vector3d chord = g[j].position - g[k].position;
-    if (chord.head<2>().norm() < 3.0) continue;
-    const double t_mid = 0.5 * (g[k].t + g[j].t);
-    const auto it = std::lower_bound(imu_yaw.begin(), imu_yaw.end(), t_mid,
-                                     [](const Stamped& s, double t) { return s.t < t; });
-    if (it == imu_yaw.end()) continue;
-    offsets.push_back(std::atan2(chord.y(), chord.x()) - it->value);
-  }
-  ASSERT_GT(offsets.size(), 20u) << "too little driving in the first 60 s to align the heading";
-  const double yaw_offset = circularMedian(offsets);
+  for (std::size_t k = 0; k < g.size() && g[k].t < g.front().t + 60.0; ++k)
+    early_fixes.push_back(
+        {g[k].t, g[k].position.head<2>(), std::sqrt(fixes[k].position_covariance[0])});
+  std::vector<TimedYaw> yaw_samples;
+  for (const Stamped& y : imu_yaw) yaw_samples.push_back({y.t, y.value});
+  const HeadingAlignment alignment =
+      alignYawWithGpsCourse(early_fixes, yaw_samples, HeadingAlignmentParams());
+  ASSERT_TRUE(alignment.ok) << alignment.error;
+  const double yaw_offset = alignment.offset_rad;
   std::printf("[husky] IMU yaw reference -> ENU offset %.1f deg (%zu GPS chords)\n",
-              yaw_offset * 180.0 / M_PI, offsets.size());
+              yaw_offset * 180.0 / M_PI, alignment.chords);
 
   // Pass 2: the filter, fed in bag order; a heading message with every IMU message.
   std::size_t compass_messages = 0;

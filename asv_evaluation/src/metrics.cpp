@@ -50,6 +50,17 @@ MetricSeries positionError(const Trajectory& estimate, const Trajectory& truth,
   return series;
 }
 
+MetricSeries horizontalPositionError(const Trajectory& estimate, const Trajectory& truth,
+                                     const AlignmentOptions& options) {
+  MetricSeries series;
+  for (const TrajectorySample& gt : truth.samples()) {
+    TrajectorySample est;
+    if (!estimate.interpolate(gt.t, options.max_gap, &est)) continue;
+    series.push(gt.t, (est.position - gt.position).head<2>().norm());
+  }
+  return series;
+}
+
 MetricSeries velocityError(const Trajectory& estimate, const Trajectory& truth,
                            const AlignmentOptions& options) {
   MetricSeries series;

@@ -1,5 +1,6 @@
 #include "asv_evaluation/report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <limits>
@@ -126,6 +127,43 @@ std::string EvaluationReport::toCsv() const {
     for (const auto& series : metric.second)
       all.push_back(NamedSeries{metric.first, series.first, &series.second});
   return toMetricsCsv(all);
+}
+
+GpsAgreement agreementWithGps(const Trajectory& gps,
+                              const std::map<std::string, Trajectory>& estimates) {
+  GpsAgreement a;
+  const auto& fixes = gps.samples();
+  if (fixes.size() < 3) return a;
+  std::vector<double> intervals;
+  for (std::size_t k = 1; k < fixes.size(); ++k) intervals.push_back(fixes[k].t - fixes[k - 1].t);
+  a.period_s = summarize(intervals).median;
+  AlignmentOptions alignment;
+  alignment.max_gap = std::max(alignment.max_gap, 2.0 * a.period_s);
+  a.d_pos["gps"] = summarize(positionDiscontinuity(gps, a.period_s).value);
+  a.d_vel["gps"] = summarize(
+      velocityDiscontinuity(gps.withDifferentiatedVelocity(a.period_s), a.period_s).value);
+  for (const auto& e : estimates) {
+    a.distance[e.first] = summarize(horizontalPositionError(e.second, gps, alignment).value);
+    a.d_pos[e.first] = summarize(positionDiscontinuity(e.second, a.period_s).value);
+    a.d_vel[e.first] = summarize(velocityDiscontinuity(e.second, a.period_s).value);
+  }
+  return a;
+}
+
+std::string GpsAgreement::toMarkdown() const {
+  std::ostringstream md;
+  md << std::setprecision(4)
+     << "| series | median horizontal distance to the fixes [m] | q3 [m] | median d_pos ["
+     << "m] | median d_vel [m/s] |\n|---|---|---|---|---|\n";
+  for (const auto& d : d_pos) {
+    md << "| " << d.first << " | ";
+    if (distance.count(d.first))
+      md << distance.at(d.first).median << " | " << distance.at(d.first).q3;
+    else
+      md << " | ";
+    md << " | " << d.second.median << " | " << d_vel.at(d.first).median << " |\n";
+  }
+  return md.str();
 }
 
 }  // namespace asv_evaluation

@@ -53,16 +53,6 @@ namespace mm = asv_map_maintenance;
 
 namespace {
 
-const char* kImuTopic = "/imu/data";
-const char* kGpsTopic = "/gps/fix";
-const char* kCompassTopic = "/compass/heading";
-const char* kThrustTopic = "/thrusters/command";
-const char* kScanTopic = "/laser/scan";
-const char* kEncoderTopic = "/laser/encoder";
-const char* kTruthTopic = "/ground_truth/odometry";
-const char* kPrismTopic = "/ground_truth/prism";
-const char* kTfStaticTopic = "/tf_static";
-
 std::string defaultConfig(const std::string& given, const std::string& package,
                           const std::string& file) {
   if (!given.empty()) return given;
@@ -154,6 +144,12 @@ std::string describeOptimisation(const asv_map_maintenance::SessionOptimisation&
   return line.str();
 }
 
+std::string notesMarkdown(const std::vector<std::string>& notes) {
+  std::string text;
+  for (const std::string& note : notes) text += note + "\n\n";
+  return text;
+}
+
 }  // namespace
 
 void loadProcessConfig(const std::string& path, ProcessOptions* o) {
@@ -179,6 +175,7 @@ void loadProcessConfig(const std::string& path, ProcessOptions* o) {
   o->discontinuity_period_s = c.getDouble("evaluation.discontinuity_period_s", 0.0, 10.0);
   o->write_bag = c.getBool("output.write_bag");
   o->bag_sweeps = c.getBool("output.bag_sweeps");
+  readInputOptions(&c, &o->inputs);
   bool source_selected = false;
   for (const std::string& f : o->filters) source_selected = source_selected || f == o->pose_source;
   if (!source_selected && !o->filters.empty())
@@ -207,48 +204,49 @@ ProcessSummary BagProcessor::run() {
     rosbag::View all(input);
     for (const rosbag::ConnectionInfo* c : all.getConnections()) topics.insert(c->topic);
   }
-  auto require = [&](const char* topic, const std::string& why) {
-    if (!topics.count(topic))
-      throw std::runtime_error(o.input_bag + " has no " + topic + " messages (" + why + ")");
+  const InputOptions& in = o.inputs;
+  auto require = [&](const std::string& topic, const std::string& key, const std::string& why) {
+    if (topic.empty() || !topics.count(topic))
+      throw std::runtime_error(o.input_bag + " has no " + (topic.empty() ? key : topic) +
+                               " messages (" + why + "; the topic is " + key +
+                               " in the headless "
+                               "YAML)");
   };
-  require(kImuTopic, "every estimator predicts with the IMU");
-  require(kGpsTopic, "every estimator needs GPS");
-  require(kCompassTopic, "every estimator needs the compass heading");
-  // Without thruster commands the model-based filters have no input: they are left out (said in
-  // the summary) and the pose source falls back to IC, rather than the bag being refused.
-  std::vector<std::string> filter_names = o.filters;
-  std::string pose_source_name = o.pose_source;
-  std::string thrust_note;
-  if (!topics.count(kThrustTopic)) {
-    std::vector<std::string> kept;
-    for (const std::string& f : filter_names)
-      if (f == "ic") kept.push_back(f);
-    if (kept.empty())
-      throw std::runtime_error(o.input_bag + " has no " + kThrustTopic + " messages, which " +
-                               "MB3D and MBCF need; add ic to filters to process it");
-    if (kept.size() < filter_names.size()) {
-      thrust_note = std::string("No ") + kThrustTopic +
-                    " in the bag: MB3D and MBCF need thruster commands and were left out";
-      if (pose_source_name != "ic")
-        thrust_note += "; IC is the pose source instead of " + pose_source_name;
-      thrust_note += ".";
-      pose_source_name = "ic";
-      std::cerr << "process_bag: " << thrust_note << "\n";
-    }
-    filter_names = kept;
-  }
+  require(in.imu, "inputs.imu", "every estimator predicts with the IMU");
+  require(in.gps, "inputs.gps", "every estimator needs GPS");
   if (o.laser_enabled) {
-    require(kScanTopic, "laser.enabled is true; set it false to process without the laser");
-    require(kEncoderTopic, "laser.enabled is true; set it false to process without the laser");
+    const std::string why = "laser.enabled is true; set it false to process without the laser";
+    require(in.laser_scan, "inputs.laser_scan", why);
+    require(in.laser_encoder, "inputs.laser_encoder", why);
   }
-  require(kTfStaticTopic, "sensor mountings come from /tf_static");
-
-  asv_estimation::StaticMounts tf_static;
-  {
-    rosbag::View view(input, rosbag::TopicQuery(std::vector<std::string>{kTfStaticTopic}));
-    for (const rosbag::MessageInstance& m : view)
-      if (auto t = m.instantiate<tf2_msgs::TFMessage>()) tf_static.add(*t);
+  std::vector<std::string> notes;  // what the bag lacked and what was done instead
+  // Without thruster commands the model-based filters estimate the thrust as an unknown force
+  // (model.thrust_commands false, asv_estimation/boat_model.h) instead of being left out.
+  asv_estimation::ConfigOverrides overrides;
+  if (in.thrusters.empty() || !topics.count(in.thrusters)) {
+    overrides.no_thrust_commands = true;
+    notes.push_back("No thruster commands (" +
+                    (in.thrusters.empty() ? std::string("inputs.thrusters is empty")
+                                          : in.thrusters + " is not in the bag") +
+                    "): MB3D and MBCF estimate the thrust as an unknown force "
+                    "(model.thrust_commands false).");
   }
+  if (in.datum == "first_fix") {
+    if (!firstFix(&input, in.gps, &overrides.datum_latitude_deg, &overrides.datum_longitude_deg,
+                  &overrides.datum_height_m))
+      throw std::runtime_error(o.input_bag + ": no fix with a solution on " + in.gps +
+                               " (inputs.datum is first_fix)");
+    overrides.datum_given = true;
+    std::ostringstream note;
+    note << std::setprecision(10)
+         << "Datum (local ENU) at the first fix: " << overrides.datum_latitude_deg << " deg, "
+         << overrides.datum_longitude_deg << " deg, " << overrides.datum_height_m
+         << " m (inputs.datum first_fix).";
+    notes.push_back(note.str());
+  }
+  Mounts mounts;
+  readMounts(&input, in, topics, &mounts);
+  const asv_estimation::StaticMounts& tf_static = mounts.lookup;
   const asv_estimation::EstimatorAdapter::MountLookup lookup = tf_static.asLookup();
 
   // ---- The estimators, exactly as the nodelets build them.
@@ -265,13 +263,13 @@ ProcessSummary BagProcessor::run() {
   };
   std::vector<Filter> filters;
   Filter* pose_source = nullptr;
-  for (const std::string& name : filter_names) {
+  for (const std::string& name : o.filters) {
     const std::string given =
         name == "ic" ? o.ic_config : (name == "mb3d" ? o.mb3d_config : o.mbcf_config);
     Filter f;
     f.name = name;
     f.adapter.reset(new asv_estimation::EstimatorAdapter(
-        name, defaultConfig(given, "asv_estimation", name + ".yaml"), lookup));
+        name, defaultConfig(given, "asv_estimation", name + ".yaml"), lookup, overrides));
     f.trajectory = ae::Trajectory(name);
     f.fed_by_map = o.map_enabled && o.map_feedback && f.adapter->usesMapFixes();
     const bool copy = f.fed_by_map && o.compare_without_map;
@@ -280,15 +278,24 @@ ProcessSummary BagProcessor::run() {
       Filter own;
       own.name = name + "_own";
       own.adapter.reset(new asv_estimation::EstimatorAdapter(
-          name, defaultConfig(given, "asv_estimation", name + ".yaml"), lookup));
+          name, defaultConfig(given, "asv_estimation", name + ".yaml"), lookup, overrides));
       own.trajectory = ae::Trajectory(own.name);
       own.without_map = true;
       filters.push_back(std::move(own));
     }
   }
   for (Filter& f : filters)
-    if (f.name == pose_source_name) pose_source = &f;
+    if (f.name == o.pose_source) pose_source = &f;
   if (filters.empty()) throw std::runtime_error("no filter selected (filters is empty)");
+  const std::string& base_frame = filters.front().adapter->output().base_frame_id;
+  const asv_estimation::EstimatorAdapter& converter = *filters.front().adapter;
+  const HeadingSource heading_source =
+      decideHeadingSource(&input, in, topics, tf_static, base_frame,
+                          [&](const sensor_msgs::NavSatFix& fix, Eigen::Vector3d* enu) {
+                            return converter.worldPosition(fix, enu);
+                          });
+  if (!heading_source.note.empty()) notes.push_back(heading_source.note);
+  for (const std::string& note : notes) std::cerr << "process_bag: " << note << "\n";
 
   // ---- Laser assembler and map, from their shipped configurations.
   std::unique_ptr<la::LaserAssembler> assembler;
@@ -305,7 +312,7 @@ ProcessSummary BagProcessor::run() {
       Eigen::Vector3d t;
       std::string error;
       if (!tf_static.lookup(laser_frames.base_frame, laser_frames.mount_frame, &q, &t, &error))
-        throw std::runtime_error("/tf_static of " + o.input_bag + " has no " +
+        throw std::runtime_error("the static transforms (bag, inputs.static_transforms) have no " +
                                  laser_frames.base_frame + " -> " + laser_frames.mount_frame +
                                  " (the laser mounting): " + error);
       Eigen::Isometry3d base_to_mount = Eigen::Isometry3d::Identity();
@@ -521,16 +528,27 @@ ProcessSummary BagProcessor::run() {
   auto last_report = std::chrono::steady_clock::now();
   double last_status_time = -1.0;
   std::size_t messages = 0;
+  double last_imu_heading_t = -std::numeric_limits<double>::infinity();
+  if (o.write_bag && !mounts.configured.transforms.empty())
+    output.write("/tf_static", view.getBeginTime(), mounts.configured);
   for (const rosbag::MessageInstance& m : view) {
     ++messages;
     const std::string& topic = m.getTopic();
-    if (topic == kImuTopic) {
-      if (auto msg = m.instantiate<sensor_msgs::Imu>())
+    if (topic == in.imu) {
+      if (auto msg = m.instantiate<sensor_msgs::Imu>()) {
+        asv_msgs::CompassHeading heading;
+        const bool with_heading =
+            heading_source.from_imu &&
+            msg->header.stamp.toSec() - last_imu_heading_t >= in.imu_heading_period_s &&
+            headingFromImu(*msg, heading_source.q_base_imu, heading_source, base_frame, &heading);
+        if (with_heading) last_imu_heading_t = msg->header.stamp.toSec();
         for (Filter& f : filters) {
           f.adapter->onImu(*msg);
+          if (with_heading) f.adapter->onCompass(heading);
           drain(f);
         }
-    } else if (topic == kGpsTopic) {
+      }
+    } else if (topic == in.gps) {
       if (auto msg = m.instantiate<sensor_msgs::NavSatFix>()) {
         Eigen::Vector3d enu;
         if (msg->status.status >= sensor_msgs::NavSatStatus::STATUS_FIX &&
@@ -539,36 +557,36 @@ ProcessSummary BagProcessor::run() {
           s.t = msg->header.stamp.toSec();
           s.position = enu;
           gps.append(s);
-          if (gps_frame.empty()) gps_frame = msg->header.frame_id;
+          if (gps_frame.empty()) gps_frame = bareFrame(msg->header.frame_id);
         }
         for (Filter& f : filters) {
           f.adapter->onGps(*msg);
           drain(f);
         }
       }
-    } else if (topic == kCompassTopic) {
+    } else if (topic == in.compass && !heading_source.from_imu) {
       if (auto msg = m.instantiate<asv_msgs::CompassHeading>())
         for (Filter& f : filters) {
           f.adapter->onCompass(*msg);
           drain(f);
         }
-    } else if (topic == kThrustTopic) {
+    } else if (topic == in.thrusters) {
       if (auto msg = m.instantiate<asv_msgs::ThrusterCommand>())
         for (Filter& f : filters) f.adapter->onThrust(*msg);
-    } else if (topic == kEncoderTopic && assembler) {
+    } else if (topic == in.laser_encoder && assembler) {
       if (auto msg = m.instantiate<asv_msgs::EncoderAngle>())
         assembler->addEncoderSample(msg->header.stamp.toSec(), msg->angle);
-    } else if (topic == kScanTopic && assembler) {
+    } else if (topic == in.laser_scan && assembler) {
       if (auto msg = m.instantiate<sensor_msgs::LaserScan>()) {
         pending_scans.push_back(msg);
         releaseScans(false);
       }
-    } else if (topic == kTruthTopic) {
+    } else if (topic == in.truth_odometry) {
       if (auto msg = m.instantiate<nav_msgs::Odometry>()) {
         truth_odometry.append(ae::trajectorySampleFromOdometry(*msg));
         if (o.write_bag) output.write(topic, m.getTime(), *msg);
       }
-    } else if (topic == kPrismTopic) {
+    } else if (topic == in.truth_prism) {
       if (auto msg = m.instantiate<geometry_msgs::PointStamped>()) {
         ae::TrajectorySample s;
         s.t = msg->header.stamp.toSec();
@@ -576,8 +594,9 @@ ProcessSummary BagProcessor::run() {
         prism.append(s);
         if (o.write_bag) output.write(topic, m.getTime(), *msg);
       }
-    } else if (topic == kTfStaticTopic && o.write_bag) {
-      if (auto msg = m.instantiate<tf2_msgs::TFMessage>()) output.write(topic, m.getTime(), *msg);
+    } else if (topic == in.tf_static && o.write_bag) {
+      if (auto msg = m.instantiate<tf2_msgs::TFMessage>())
+        output.write("/tf_static", m.getTime(), *msg);
     }
     const double bag_time = m.getTime().toSec();
     if (o.write_bag && bag_time - last_status_time >= 1.0) {
@@ -614,8 +633,11 @@ ProcessSummary BagProcessor::run() {
   // ---- Files.
   for (const Filter& f : filters) {
     if (!f.adapter->mounted())
-      throw std::runtime_error(f.name + ": a sensor mounting is missing in /tf_static (" +
-                               f.adapter->lastMountError() + ")");
+      throw std::runtime_error(f.name +
+                               ": a sensor mounting is missing from the static "
+                               "transforms (the bag's " +
+                               in.tf_static +
+                               ", inputs.static_transforms): " + f.adapter->lastMountError() + ")");
     if (!f.adapter->imuRefusal().empty())
       throw std::runtime_error(f.name +
                                ": every IMU sample was refused: " + f.adapter->imuRefusal());
@@ -654,7 +676,8 @@ ProcessSummary BagProcessor::run() {
                                        ? std::string("base_link")
                                        : filters.front().adapter->output().base_frame_id;
     if (!tf_static.lookup(base_frame, gps_frame, &q_base_antenna, &lever_base, &error))
-      throw std::runtime_error("/tf_static has no mounting of the GPS antenna (" + error + ")");
+      throw std::runtime_error("the static transforms have no mounting of the GPS antenna (" +
+                               error + ")");
     const bool truth_has_attitude = !truth.empty() && truth.samples().front().has_attitude;
     const ae::Trajectory* attitude =
         truth_has_attitude ? &truth : (pose_source ? &pose_source->trajectory : nullptr);
@@ -667,7 +690,7 @@ ProcessSummary BagProcessor::run() {
   md << std::setprecision(4);
   md << "# Session " << o.output_dir.substr(o.output_dir.find_last_of('/') + 1) << "\n\n"
      << "Input: `" << o.input_bag << "`, " << bag_duration << " s, " << messages << " messages.\n\n"
-     << (thrust_note.empty() ? std::string() : thrust_note + "\n\n")
+     << notesMarkdown(notes)
      << "## Estimators\n\n| filter | odometry messages | IMU/GPS/compass accepted | "
         "rejected (invalid / out of order / gate) | diverged (reset) |\n|---|---|---|---|---|\n";
   ProcessSummary summary;
@@ -735,6 +758,18 @@ ProcessSummary BagProcessor::run() {
       md << " |\n";
     }
     md << "\nFull tables: `evaluation.md`; per-sample metrics: `metrics.csv`.\n";
+  }
+  if (truth.empty() && gps.samples().size() >= 3) {
+    std::map<std::string, ae::Trajectory> estimates;
+    for (const Filter& f : filters)
+      if (std::find(summary.diverged_filters.begin(), summary.diverged_filters.end(), f.name) ==
+          summary.diverged_filters.end())
+        estimates.emplace(f.name, f.trajectory);
+    const ae::GpsAgreement agreement = ae::agreementWithGps(gps, estimates);
+    md << "\n## Without ground truth: next to the GPS fixes\n\nDistance to the fixes (at base_"
+          "link; their noise is in it) and Eq. 7-8 on the fixes' median interval, "
+       << agreement.period_s << " s (diverged filters left out):\n\n"
+       << agreement.toMarkdown();
   }
   if (assembler) {
     const la::AssemblerCounters& c = assembler->counters();

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "bag_inputs.h"
+
 namespace asv_headless {
 
 struct ProcessOptions {
@@ -32,6 +34,7 @@ struct ProcessOptions {
   double discontinuity_period_s = 0.0;              // [s] 0 = each filter's own samples
   bool write_bag = true;
   bool bag_sweeps = true;
+  InputOptions inputs;  // topics, heading source, datum, mountings of bags without /tf_static
 };
 
 /// Reads the headless YAML strictly (every key required, unknown keys rejected) into `options`.

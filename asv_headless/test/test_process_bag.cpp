@@ -5,8 +5,13 @@
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <sensor_msgs/Imu.h>
+#include <tf2/LinearMath/Matrix3x3.h>
+#include <tf2/LinearMath/Quaternion.h>
+#include <tf2_msgs/TFMessage.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -55,6 +60,13 @@ std::map<std::string, std::map<std::string, std::vector<double>>> readMetrics(
     m[metric][series].push_back(std::stod(value));
   }
   return m;
+}
+
+/// `text` with the first `from` replaced by `to`; "" when there is none.
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  if (at == std::string::npos) return "";
+  return text.replace(at, from.size(), to);
 }
 
 double median(const std::vector<double>& v) {
@@ -237,9 +249,10 @@ TEST_F(ProcessBag, MapFeedbackTakesTheAnchorSidecarAndRefusesOneOfAnotherFrame) 
       << summary;
 }
 
-// Another boat's bag without thruster commands is processed, not refused: MB3D and MBCF (which
-// need them) are left out, said in the summary, and IC assembles the laser and primes the map.
-TEST_F(ProcessBag, ABagWithoutThrusterCommandsRunsIcAndSaysSo) {
+// Another boat's bag without thruster commands is processed, not refused: MB3D and MBCF estimate
+// the thrust as an unknown force (model.thrust_commands false), said in the summary, and still
+// beat the raw GPS (issue 17: horizontal median no worse, velocity >= 80 % below the GPS's).
+TEST_F(ProcessBag, ABagWithoutThrusterCommandsRunsEveryFilterAndSaysSo) {
   const std::string bag_path = kWork + "/no_thrust.bag";
   {
     rosbag::Bag in(kWork + "/mission.bag", rosbag::bagmode::Read);
@@ -260,22 +273,169 @@ TEST_F(ProcessBag, ABagWithoutThrusterCommandsRunsIcAndSaysSo) {
             0)
       << readFile(dir + ".txt");
   const std::string summary = readFile(dir + "/summary.md");
-  EXPECT_NE(summary.find("MB3D and MBCF need thruster commands and were left out"),
+  EXPECT_NE(summary.find("MB3D and MBCF estimate the thrust as an unknown force"),
             std::string::npos)
       << summary;
-  EXPECT_NE(summary.find("IC is the pose source"), std::string::npos) << summary;
-  EXPECT_TRUE(std::ifstream(dir + "/trajectories/ic.tum").good());
-  EXPECT_FALSE(std::ifstream(dir + "/trajectories/mbcf.tum").good());
+  EXPECT_EQ(summary.find("**Diverged**"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("## Map"), std::string::npos) << "the laser and map ran on MBCF's poses";
   auto m = readMetrics(dir + "/metrics.csv");
-  ASSERT_GT(m["e_pos"]["ic"].size(), 1000u);
-  EXPECT_LE(median(m["e_pos"]["ic"]), 1.05 * median(m["e_pos"]["gps"]));
-  EXPECT_NE(summary.find("## Map"), std::string::npos) << "the laser and map ran on IC's poses";
+  auto with = readMetrics(kWork + "/a/metrics.csv");
+  const double gps_pos = median(m["e_pos"]["gps"]), gps_vel = median(m["e_vel"]["gps"]);
+  for (const std::string f : {"ic", "mb3d", "mbcf"}) {
+    ASSERT_GT(m["e_pos"][f].size(), 1000u) << f;
+    const double pos = median(m["e_pos"][f]), vel = median(m["e_vel"][f]);
+    std::printf(
+        "%-4s without thrust: median e_pos %.3f m (with %.3f, GPS %.3f), e_vel %.3f m/s "
+        "(with %.3f, GPS %.3f); RMS roll %.2f, pitch %.2f, yaw %.2f deg\n",
+        f.c_str(), pos, median(with["e_pos"][f]), gps_pos, vel, median(with["e_vel"][f]), gps_vel,
+        rmsDeg(m["e_roll"][f]), rmsDeg(m["e_pitch"][f]), rmsDeg(m["e_yaw"][f]));
+    EXPECT_LE(pos, 1.05 * gps_pos) << f;
+    EXPECT_LE(vel, 0.2 * gps_vel) << f;
+    EXPECT_LE(rmsDeg(m["e_roll"][f]), 0.75) << f;
+    EXPECT_LE(rmsDeg(m["e_pitch"][f]), 0.75) << f;
+    EXPECT_LE(rmsDeg(m["e_yaw"][f]), 2.0) << f;
+  }
+  // IC never used the thrust: it is the same run.
+  EXPECT_EQ(readFile(dir + "/trajectories/ic.csv"), readFile(kWork + "/a/trajectories/ic.csv"));
 }
 
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const std::size_t at = text.find(from);
-  if (at == std::string::npos) return "";
-  return text.replace(at, from.size(), to);
+// Rows of a trajectory CSV (t,x,y,z,...) as numbers.
+std::vector<std::vector<double>> readCsv(const std::string& path) {
+  std::vector<std::vector<double>> rows;
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::stringstream cells(line);
+    std::string cell;
+    while (std::getline(cells, cell, ',')) row.push_back(std::stod(cell));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// The same mission under another vessel's topic names and without /tf_static, its mountings
+// given in inputs.static_transforms instead: the same estimates and map (issue 18, item 1).
+TEST_F(ProcessBag, RenamedTopicsAndConfiguredMountingsGiveTheSameRun) {
+  const std::map<std::string, std::string> renamed = {
+      {"/imu/data", "/xsens/imu"},          {"/gps/fix", "/ublox/fix"},
+      {"/compass/heading", "/hdg"},         {"/thrusters/command", "/cmd/thrust"},
+      {"/laser/scan", "/hokuyo/scan"},      {"/laser/encoder", "/hokuyo/nod"},
+      {"/ground_truth/odometry", "/truth"}, {"/ground_truth/prism", "/total_station"}};
+  const std::string bag_path = kWork + "/renamed.bag";
+  std::vector<std::string> mounts;
+  {
+    rosbag::Bag in(kWork + "/mission.bag", rosbag::bagmode::Read);
+    rosbag::Bag out(bag_path, rosbag::bagmode::Write);
+    for (const rosbag::MessageInstance& m : rosbag::View(in)) {
+      if (m.getTopic() == "/tf_static") {
+        for (const auto& t : m.instantiate<tf2_msgs::TFMessage>()->transforms) {
+          double roll, pitch, yaw;
+          const auto& r = t.transform.rotation;
+          tf2::Matrix3x3(tf2::Quaternion(r.x, r.y, r.z, r.w)).getRPY(roll, pitch, yaw);
+          char text[512];
+          std::snprintf(text, sizeof(text), "%s %s %.17g %.17g %.17g %.17g %.17g %.17g",
+                        t.header.frame_id.c_str(), t.child_frame_id.c_str(),
+                        t.transform.translation.x, t.transform.translation.y,
+                        t.transform.translation.z, yaw, pitch, roll);
+          mounts.push_back(text);
+        }
+        continue;
+      }
+      const auto to = renamed.find(m.getTopic());
+      out.write(to == renamed.end() ? m.getTopic() : to->second, m.getTime(), m,
+                m.getConnectionHeader());
+    }
+  }
+  ASSERT_GE(mounts.size(), 4u);
+  std::string yaml = readFile(config());
+  for (const auto& r : {std::make_pair("imu", "/imu/data"), std::make_pair("gps", "/gps/fix"),
+                        std::make_pair("compass", "/compass/heading"),
+                        std::make_pair("thrusters", "/thrusters/command"),
+                        std::make_pair("laser_scan", "/laser/scan"),
+                        std::make_pair("laser_encoder", "/laser/encoder"),
+                        std::make_pair("truth_odometry", "/ground_truth/odometry"),
+                        std::make_pair("truth_prism", "/ground_truth/prism")}) {
+    yaml = replaced(yaml, std::string("  ") + r.first + ": " + r.second + " ",
+                    std::string("  ") + r.first + ": " + renamed.at(r.second) + " ");
+    ASSERT_FALSE(yaml.empty()) << config() << " has no inputs." << r.first << ": " << r.second;
+  }
+  std::string list = "\n";
+  for (const std::string& t : mounts) list += "    - \"" + t + "\"\n";
+  yaml = replaced(yaml, "static_transforms: []", "static_transforms:");
+  ASSERT_FALSE(yaml.empty());
+  const std::size_t end_of_line = yaml.find('\n', yaml.find("static_transforms:"));
+  yaml.insert(end_of_line, list.substr(0, list.size() - 1));
+  std::ofstream(kWork + "/renamed.yaml") << yaml;
+  const std::string dir = kWork + "/renamed";
+  ASSERT_EQ(
+      run(std::string(PROCESS_BAG_EXECUTABLE) + " --quiet --config " + kWork +
+          "/renamed.yaml --input " + bag_path + " --output " + dir + " > " + dir + ".txt 2>&1"),
+      0)
+      << readFile(dir + ".txt") << "\n"
+      << yaml;
+  // The mountings pass through yaw-pitch-roll text: equal to ~1e-16 rad, not bit for bit.
+  for (const std::string f : {"ic", "mb3d", "mbcf"}) {
+    const auto a = readCsv(kWork + "/a/trajectories/" + f + ".csv");
+    const auto b = readCsv(dir + "/trajectories/" + f + ".csv");
+    ASSERT_EQ(a.size(), b.size()) << f;
+    ASSERT_GT(a.size(), 1000u) << f;
+    double worst = 0.0;
+    for (std::size_t k = 0; k < a.size(); ++k)
+      for (int c = 1; c <= 3; ++c) worst = std::max(worst, std::abs(a[k][c] - b[k][c]));
+    EXPECT_LT(worst, 1e-6) << f << ": largest position difference " << worst << " m";
+  }
+  const auto rm = readMetrics(dir + "/metrics.csv");
+  const auto am = readMetrics(kWork + "/a/metrics.csv");
+  EXPECT_EQ(rm.at("e_pos").at("gps").size(), am.at("e_pos").at("gps").size());
+  std::smatch a_reg, b_reg;
+  const std::string a_summary = readFile(kWork + "/a/summary.md");
+  const std::string b_summary = readFile(dir + "/summary.md");
+  const std::regex accepted("registrations: ([0-9]+) accepted, ([0-9]+) rejected");
+  ASSERT_TRUE(std::regex_search(a_summary, a_reg, accepted)) << a_summary;
+  ASSERT_TRUE(std::regex_search(b_summary, b_reg, accepted)) << b_summary;
+  EXPECT_EQ(a_reg[1], b_reg[1]);
+  EXPECT_EQ(a_reg[2], b_reg[2]);
+}
+
+// A recording of another vehicle nobody here produced (../shared/data/real/README.md): IMU and
+// GPS under other names, no compass, no thrusters, no /tf_static, another continent. The shipped
+// example configuration runs all three filters on it; without truth they are judged next to the
+// fixes (horizontal distance within the fixes' 0.9 m noise, smoother than the fixes).
+TEST(ProcessBagReal, HuskyRecordingRunsEveryFilterWithTheExampleConfig) {
+  const char* env = std::getenv("ASV_SHARED_DIR");
+  const std::string bag =
+      std::string(env ? env : ASV_SHARED_DIR_DEFAULT) + "/data/real/husky_parking_lot_gps_imu.bag";
+  if (!std::ifstream(bag).good())
+    GTEST_SKIP() << "real data not found at " << bag << " (set ASV_SHARED_DIR)";
+  const std::string dir = kWork + "_husky";
+  const std::string example =
+      ros::package::getPath("launch_files") + "/config/examples/husky_parking_lot.yaml";
+  ASSERT_EQ(run("rm -rf " + dir + " && " + PROCESS_BAG_EXECUTABLE + " --quiet --strict --config " +
+                example + " --input " + bag + " --output " + dir + " > " + dir + ".txt 2>&1"),
+            0)
+      << readFile(dir + ".txt");
+  const std::string summary = readFile(dir + "/summary.md");
+  std::printf("%s\n", summary.c_str());
+  EXPECT_NE(summary.find("aligned with the GPS course over ground"), std::string::npos);
+  EXPECT_NE(summary.find("MB3D and MBCF estimate the thrust"), std::string::npos);
+  std::smatch gps;
+  const std::string number = "([0-9.]+)";
+  ASSERT_TRUE(std::regex_search(summary, gps,
+                                std::regex("\\| gps \\|  \\|  \\| " + number + " \\| " + number)))
+      << summary;
+  const double gps_dpos = std::stod(gps[1]), gps_dvel = std::stod(gps[2]);
+  for (const std::string f : {"ic", "mb3d", "mbcf"}) {
+    std::smatch row;
+    ASSERT_TRUE(std::regex_search(summary, row,
+                                  std::regex("\\| " + f + " \\| " + number + " \\| " + number +
+                                             " \\| " + number + " \\| " + number + " \\|")))
+        << f;
+    EXPECT_LT(std::stod(row[1]), 0.9) << f << ": horizontal median distance to the fixes";
+    EXPECT_LT(std::stod(row[3]), gps_dpos) << f << ": d_pos";
+    EXPECT_LT(std::stod(row[4]), 0.5 * gps_dvel) << f << ": d_vel";
+  }
 }
 
 TEST_F(ProcessBag, ADivergedFilterIsMarkedNotReportedAndFailsStrict) {

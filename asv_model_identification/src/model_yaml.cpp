@@ -80,6 +80,15 @@ std::string modelSectionYaml(const asv_estimation::BoatModelParams& m,
     << "  max_thrust_n: " << number(m.max_thrust_n) << "  # [N] larger commands are absurd\n"
     << "  command_timeout_s: " << number(m.command_timeout_s)
     << "  # [s] thrust falls to zero without a fresh command\n"
+    << "  thrust_commands: " << (m.thrust_commands ? "true" : "false")
+    << "  # false = the thrust an unknown force (no thruster commands)\n"
+    << "  unknown_thrust:\n"
+    << "    accel_random_walk_mps2_per_sqrt_s: "
+    << number(m.unknown_thrust_accel_random_walk_mps2_per_sqrt_s) << "  # [m/s^2/sqrt(s)]\n"
+    << "    initial_accel_std_mps2: " << number(m.unknown_thrust_initial_accel_std_mps2)
+    << "  # [m/s^2]\n"
+    << "    yaw_accel_noise_radps2_per_sqrt_hz: "
+    << number(m.unknown_thrust_yaw_accel_noise_radps2_per_sqrt_hz) << "  # [rad/s^2/sqrt(Hz)]\n"
     << "  thrusters:\n"
     << "    names: " << name_list << "  # names used in asv_msgs/ThrusterCommand\n"
     << "    positions_flu_m: " << list(positions)

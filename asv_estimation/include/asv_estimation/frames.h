@@ -58,6 +58,16 @@ inline double enuYawFromHeading(double heading) {
   return M_PI / 2.0 - heading;
 }
 
+/// Yaw [rad] (counter-clockwise, about the reference's z) of base_link's x axis from a sensor's
+/// orientation in its own reference frame (sensor_msgs/Imu orientation, q_ref_sensor) and its
+/// mounting (TF base_link -> sensor, q_base_sensor): q_ref_base = q_ref_sensor q_base_sensor^-1.
+inline double baseYawFromSensorOrientation(const Eigen::Quaterniond& q_ref_sensor,
+                                           const Eigen::Quaterniond& q_base_sensor) {
+  const Eigen::Vector3d x_axis =
+      (q_ref_sensor.normalized() * q_base_sensor.normalized().inverse()) * Eigen::Vector3d::UnitX();
+  return std::atan2(x_axis.y(), x_axis.x());
+}
+
 /// Heading [rad] of the body x axis from a compass whose frame is yawed by `mount_yaw_flu`
 /// [rad] (counter-clockwise about base_link z, from TF) relative to base_link: the compass x axis
 /// points `mount_yaw_flu` to port of the bow, i.e. its clockwise heading is smaller by that.

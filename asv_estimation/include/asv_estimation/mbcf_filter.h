@@ -93,7 +93,7 @@ class MbcfFilter : public Estimator {
 
  protected:
   int expectedThrusterCount() const override {
-    return static_cast<int>(params_.model.thrusters.size());
+    return params_.model.thrust_commands ? static_cast<int>(params_.model.thrusters.size()) : -1;
   }
   double maxThrust() const override { return params_.model.max_thrust_n; }
   void reset() override;

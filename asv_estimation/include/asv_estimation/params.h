@@ -78,6 +78,16 @@ struct BoatModelParams {
   double max_thrust_n = 500.0;        // [N] larger commands are absurd
   double command_timeout_s = 1.0;     // [s] thrust falls to zero without fresh commands
   std::vector<ThrusterGeometry> thrusters = defaultThrusters();
+  // False: no thruster commands exist (another vessel's bag, no thrust log). The thrusters'
+  // force is then unknown and carried by the environment-force state (see
+  // carryUnknownThrustInEnvironmentForce); commands, if any arrive, are ignored.
+  bool thrust_commands = true;
+  // How the unknown thrust may act, as accelerations (times the mass they are forces), so that
+  // one value suits a dinghy and a ship: the random walk of its horizontal acceleration, its
+  // prior, and the white noise of the yaw acceleration that differential thrust gives.
+  double unknown_thrust_accel_random_walk_mps2_per_sqrt_s = 0.2;
+  double unknown_thrust_initial_accel_std_mps2 = 0.5;
+  double unknown_thrust_yaw_accel_noise_radps2_per_sqrt_hz = 0.1;
 };
 
 /// Slowly varying environmental force on the hull in the world frame: wind, current and wave

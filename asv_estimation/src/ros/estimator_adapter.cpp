@@ -26,7 +26,7 @@ std::vector<std::string> namesOf(const std::vector<ThrusterGeometry>& thrusters)
 }  // namespace
 
 EstimatorAdapter::EstimatorAdapter(const std::string& kind, const std::string& config_file,
-                                   MountLookup lookup)
+                                   MountLookup lookup, const ConfigOverrides& overrides)
     : lookup_(std::move(lookup)) {
   asv_common::StrictConfig config = asv_common::StrictConfig::fromFile(config_file);
   if (kind == "ic") {
@@ -35,19 +35,26 @@ EstimatorAdapter::EstimatorAdapter(const std::string& kind, const std::string& c
     config.finish();  // throws naming every missing, unknown or out-of-range key
     filter_.reset(new IcFilter(params));
   } else if (kind == "mb3d") {
-    const Mb3dParams params = loadMb3dParams(config);
+    Mb3dParams params = loadMb3dParams(config);
     output_ = loadOutputParams(config);
     config.finish();
-    thruster_names_ = namesOf(params.model.thrusters);
+    if (overrides.no_thrust_commands) params.model.thrust_commands = false;
+    if (params.model.thrust_commands) thruster_names_ = namesOf(params.model.thrusters);
     filter_.reset(new Mb3dFilter(params));
   } else if (kind == "mbcf") {
-    const MbcfParams params = loadMbcfParams(config);
+    MbcfParams params = loadMbcfParams(config);
     output_ = loadOutputParams(config);
     config.finish();
-    thruster_names_ = namesOf(params.model.thrusters);
+    if (overrides.no_thrust_commands) params.model.thrust_commands = false;
+    if (params.model.thrust_commands) thruster_names_ = namesOf(params.model.thrusters);
     filter_.reset(new MbcfFilter(params));
   } else {
     throw std::runtime_error("unknown estimator '" + kind + "' (expected ic | mb3d | mbcf)");
+  }
+  if (overrides.datum_given) {
+    output_.datum_latitude_deg = overrides.datum_latitude_deg;
+    output_.datum_longitude_deg = overrides.datum_longitude_deg;
+    output_.datum_height_m = overrides.datum_height_m;
   }
   geodesy_.reset(
       new GeodeticConverter(GeodeticConverter::frameFromName(output_.world_frame_type),

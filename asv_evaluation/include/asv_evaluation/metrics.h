@@ -29,6 +29,11 @@ struct AlignmentOptions {
 MetricSeries positionError(const Trajectory& estimate, const Trajectory& truth,
                            const AlignmentOptions& options);
 
+/// Eq. 5 in the horizontal plane only (east, north): for fixes whose height is far noisier than
+/// their position, or a vessel whose height the water fixes.
+MetricSeries horizontalPositionError(const Trajectory& estimate, const Trajectory& truth,
+                                     const AlignmentOptions& options);
+
 /// Eq. 6, e_vel,k = ||v_k - v_l,k||: at every ground-truth stamp where both have a velocity.
 MetricSeries velocityError(const Trajectory& estimate, const Trajectory& truth,
                            const AlignmentOptions& options);

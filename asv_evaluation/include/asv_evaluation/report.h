@@ -51,4 +51,18 @@ EvaluationReport evaluate(const Trajectory& truth, const Trajectory& gps,
                           const std::map<std::string, Trajectory>& estimates,
                           const EvaluationOptions& options);
 
+/// Without ground truth (another vehicle's bag): how each estimate agrees with the GPS fixes and
+/// how smooth it is next to them. `distance` is Eq. 5 in the horizontal plane with the fixes (at
+/// base_link) as the reference, so it holds the GPS noise too (the fixes' height is often metres
+/// off, and a vessel's is held by the water); `d_pos`, `d_vel` are Eq. 7-8 on a grid of the
+/// fixes' median interval, the GPS velocity differentiated over +- that interval (the paper's
+/// baseline). "gps" is among the series of d_pos and d_vel.
+struct GpsAgreement {
+  double period_s = 0.0;  // [s] median interval of the fixes
+  std::map<std::string, Summary> distance, d_pos, d_vel;
+  std::string toMarkdown() const;
+};
+GpsAgreement agreementWithGps(const Trajectory& gps,
+                              const std::map<std::string, Trajectory>& estimates);
+
 }  // namespace asv_evaluation

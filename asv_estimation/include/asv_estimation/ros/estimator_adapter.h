@@ -23,6 +23,16 @@
 
 namespace asv_estimation {
 
+/// What a run may set over the YAML file, for what only the data tells: a bag without thruster
+/// commands (model.thrust_commands false), a datum at the bag's first fix (another site).
+struct ConfigOverrides {
+  bool no_thrust_commands = false;
+  bool datum_given = false;
+  double datum_latitude_deg = 0.0;  // [deg] WGS84
+  double datum_longitude_deg = 0.0;
+  double datum_height_m = 0.0;  // [m] ellipsoidal
+};
+
 class EstimatorAdapter {
  public:
   /// Pose of a sensor frame in base_link (FLU): q_base_sensor, t_base_sensor [m]. Returns false
@@ -33,7 +43,8 @@ class EstimatorAdapter {
 
   /// kind: "ic" | "mb3d" | "mbcf". Reads `config_file` with asv_common::StrictConfig; throws
   /// (naming every bad key, or the unknown kind) when it is unusable.
-  EstimatorAdapter(const std::string& kind, const std::string& config_file, MountLookup lookup);
+  EstimatorAdapter(const std::string& kind, const std::string& config_file, MountLookup lookup,
+                   const ConfigOverrides& overrides = ConfigOverrides());
   ~EstimatorAdapter();
 
   // Each returns false when the message was dropped before the filter (mounting unknown); the
