@@ -10,7 +10,8 @@ catkin_package(CATKIN_DEPENDS ${ASV_HEADLESS_DEPS})
 
 include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 
-add_executable(process_bag src/bag_inputs.cpp src/bag_processor.cpp src/process_bag.cpp)
+add_executable(process_bag src/bag_inputs.cpp src/bag_processor.cpp src/bag_session.cpp
+  src/process_bag.cpp)
 target_link_libraries(process_bag ${catkin_LIBRARIES})
 add_dependencies(process_bag ${catkin_EXPORTED_TARGETS})
 

@@ -45,23 +45,6 @@ std::string huskyBag() {
   return shared + "/data/real/husky_parking_lot_gps_imu.bag";
 }
 
-geometry_msgs::TransformStamped staticTransform(const std::string& child, double x, double y,
-                                                double z, double yaw, double pitch, double roll) {
-  geometry_msgs::TransformStamped t;
-  t.header.frame_id = "base_link";
-  t.child_frame_id = child;
-  t.transform.translation.x = x;
-  t.transform.translation.y = y;
-  t.transform.translation.z = z;
-  tf2::Quaternion q;
-  q.setRPY(roll, pitch, yaw);
-  t.transform.rotation.x = q.x();
-  t.transform.rotation.y = q.y();
-  t.transform.rotation.z = q.z();
-  t.transform.rotation.w = q.w();
-  return t;
-}
-
 /// ic.yaml with the local_enu datum moved to (lat, lon, h); every other value as shipped.
 std::string icConfigAtDatum(double lat_deg, double lon_deg, double height_m) {
   std::ifstream in(std::string(ASV_ESTIMATION_CONFIG_DIR) + "/ic.yaml");
@@ -97,9 +80,10 @@ TEST(RegressionReal, HuskyIcFollowsGpsSmoothlyWithoutPilingUpRejections) {
   rosbag::View view(bag, rosbag::TopicQuery(std::vector<std::string>{"/imu/data", "/fix"}));
 
   StaticMounts mounts;
-  mounts.add(staticTransform("imu_link", 0.0, -0.3, 0.52, -M_PI / 2.0, 0.0, M_PI / 2.0));
-  mounts.add(staticTransform("gps", 0.0, 0.0, 0.0, 0.0, 0.0, 0.0));
-  mounts.add(staticTransform("compass_link", 0.0, 0.0, 0.0, 0.0, 0.0, 0.0));
+  mounts.add(
+      staticTransform("base_link", "imu_link", 0.0, -0.3, 0.52, -M_PI / 2.0, 0.0, M_PI / 2.0));
+  mounts.add(staticTransform("base_link", "gps", 0.0, 0.0, 0.0, 0.0, 0.0, 0.0));
+  mounts.add(staticTransform("base_link", "compass_link", 0.0, 0.0, 0.0, 0.0, 0.0, 0.0));
   tf2::Quaternion tq;
   tq.setRPY(M_PI / 2.0, 0.0, -M_PI / 2.0);
   const Eigen::Quaterniond q_base_imu(tq.w(), tq.x(), tq.y(), tq.z());

@@ -39,26 +39,31 @@ std::vector<TrajectorySample> resampled(const Trajectory& estimate, double perio
 
 }  // namespace
 
-MetricSeries positionError(const Trajectory& estimate, const Trajectory& truth,
-                           const AlignmentOptions& options) {
+namespace {
+
+/// Eq. 5 at every truth stamp; `horizontal`: east and north only.
+MetricSeries positionDistance(const Trajectory& estimate, const Trajectory& truth,
+                              const AlignmentOptions& options, bool horizontal) {
   MetricSeries series;
   for (const TrajectorySample& gt : truth.samples()) {
     TrajectorySample est;
     if (!estimate.interpolate(gt.t, options.max_gap, &est)) continue;
-    series.push(gt.t, (est.position - gt.position).norm());
+    const Eigen::Vector3d d = est.position - gt.position;
+    series.push(gt.t, horizontal ? d.head<2>().norm() : d.norm());
   }
   return series;
 }
 
+}  // namespace
+
+MetricSeries positionError(const Trajectory& estimate, const Trajectory& truth,
+                           const AlignmentOptions& options) {
+  return positionDistance(estimate, truth, options, false);
+}
+
 MetricSeries horizontalPositionError(const Trajectory& estimate, const Trajectory& truth,
                                      const AlignmentOptions& options) {
-  MetricSeries series;
-  for (const TrajectorySample& gt : truth.samples()) {
-    TrajectorySample est;
-    if (!estimate.interpolate(gt.t, options.max_gap, &est)) continue;
-    series.push(gt.t, (est.position - gt.position).head<2>().norm());
-  }
-  return series;
+  return positionDistance(estimate, truth, options, true);
 }
 
 MetricSeries velocityError(const Trajectory& estimate, const Trajectory& truth,

@@ -3,7 +3,6 @@
 #include <asv_common/bag_errors.h>
 #include <asv_estimation/frames.h>
 #include <rosbag/view.h>
-#include <tf2/LinearMath/Quaternion.h>
 
 #include <cmath>
 #include <iomanip>
@@ -70,25 +69,14 @@ void readInputOptions(asv_common::StrictConfig* c, InputOptions* in) {
 
 geometry_msgs::TransformStamped parseStaticTransform(const std::string& text) {
   std::istringstream in(text);
-  geometry_msgs::TransformStamped t;
+  std::string parent, child, rest;
   double x, y, z, yaw, pitch, roll;
-  std::string rest;
-  if (!(in >> t.header.frame_id >> t.child_frame_id >> x >> y >> z >> yaw >> pitch >> roll) ||
-      (in >> rest) || !std::isfinite(x + y + z + yaw + pitch + roll))
+  if (!(in >> parent >> child >> x >> y >> z >> yaw >> pitch >> roll) || (in >> rest) ||
+      !std::isfinite(x + y + z + yaw + pitch + roll))
     throw std::runtime_error("'" + text +
                              "' is not 'parent child x y z yaw pitch roll' ([m], [rad])");
-  t.header.frame_id = bareFrame(t.header.frame_id);
-  t.child_frame_id = bareFrame(t.child_frame_id);
-  t.transform.translation.x = x;
-  t.transform.translation.y = y;
-  t.transform.translation.z = z;
-  tf2::Quaternion q;
-  q.setRPY(roll, pitch, yaw);
-  t.transform.rotation.x = q.x();
-  t.transform.rotation.y = q.y();
-  t.transform.rotation.z = q.z();
-  t.transform.rotation.w = q.w();
-  return t;
+  return asv_estimation::staticTransform(bareFrame(parent), bareFrame(child), x, y, z, yaw, pitch,
+                                         roll);
 }
 
 std::string bareFrame(const std::string& frame) {

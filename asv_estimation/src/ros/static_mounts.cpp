@@ -1,8 +1,27 @@
 #include "asv_estimation/ros/static_mounts.h"
 
+#include <tf2/LinearMath/Quaternion.h>
 #include <tf2/exceptions.h>
 
 namespace asv_estimation {
+
+geometry_msgs::TransformStamped staticTransform(const std::string& parent, const std::string& child,
+                                                double x, double y, double z, double yaw,
+                                                double pitch, double roll) {
+  geometry_msgs::TransformStamped t;
+  t.header.frame_id = parent;
+  t.child_frame_id = child;
+  t.transform.translation.x = x;
+  t.transform.translation.y = y;
+  t.transform.translation.z = z;
+  tf2::Quaternion q;
+  q.setRPY(roll, pitch, yaw);
+  t.transform.rotation.x = q.x();
+  t.transform.rotation.y = q.y();
+  t.transform.rotation.z = q.z();
+  t.transform.rotation.w = q.w();
+  return t;
+}
 
 void StaticMounts::add(const geometry_msgs::TransformStamped& transform) {
   core_.setTransform(transform, "static_mounts", true);

@@ -15,6 +15,12 @@
 
 namespace asv_estimation {
 
+/// A static transform parent -> child from a translation [m] and ZYX angles [rad], in the order
+/// of static_transform_publisher's arguments (x y z yaw pitch roll).
+geometry_msgs::TransformStamped staticTransform(const std::string& parent, const std::string& child,
+                                                double x, double y, double z, double yaw,
+                                                double pitch, double roll);
+
 class StaticMounts {
  public:
   void add(const geometry_msgs::TransformStamped& transform);
