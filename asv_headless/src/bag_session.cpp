@@ -10,10 +10,13 @@
 #include <ros/package.h>
 #include <sys/stat.h>
 #include <tf2_msgs/TFMessage.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -167,8 +170,29 @@ ProcessSummary BagSession::run() {
   buildMap();
   anchorContinuedMap();
   openOutputs();
-  passOverBag();
+  try {
+    ProcessSummary summary = passAndWriteResults();
+    writeManifest(true, "");
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+    std::ostringstream timing;
+    timing << std::setprecision(3) << "process_bag: " << bag_duration_ << " s of bag in " << wall
+           << " s (" << bag_duration_ / wall << "x real time)\n";
+    std::cerr << timing.str();
+    return summary;
+  } catch (const std::exception& e) {
+    abandonOutputBag();
+    try {
+      writeManifest(false, e.what());
+    } catch (const std::exception&) {
+      // The disk that failed the run may refuse this too: the manifest of the start stays.
+    }
+    throw;
+  }
+}
 
+ProcessSummary BagSession::passAndWriteResults() {
+  passOverBag();
   checkFilters();
   writeTrajectories();
   const ae::Trajectory truth = truthTrajectory();
@@ -183,14 +207,7 @@ ProcessSummary BagSession::run() {
   md << estimatorsMarkdown(&summary) << truthMarkdown(truth, summary)
      << gpsAgreementMarkdown(truth, summary) << laserMarkdown() << writeMapAndDescribe();
   closeOutputBag();
-  ae::writeFileAtomically(o_.output_dir + "/summary.md", md.str());
-
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
-  std::ostringstream timing;
-  timing << std::setprecision(3) << "process_bag: " << bag_duration_ << " s of bag in " << wall
-         << " s (" << bag_duration_ / wall << "x real time)\n";
-  std::cerr << timing.str();
+  ae::writeFileAtomically(outputFile("summary.md"), md.str());
   summary.markdown = md.str();
   return summary;
 }
@@ -343,10 +360,30 @@ void BagSession::anchorContinuedMap() {
 
 void BagSession::openOutputs() {
   makeDirectory(o_.output_dir);
+  writeManifest(false, "");  // before anything else: a run killed from here on says so
   makeDirectory(o_.output_dir + "/trajectories");
   bag_path_ = o_.output_dir + "/output.bag";
   bag_tmp_ = bag_path_ + ".partial";
-  if (o_.write_bag) output_.open(bag_tmp_, rosbag::bagmode::Write);
+  if (!o_.write_bag) return;
+  output_.reset(new rosbag::Bag);
+  try {
+    output_->open(bag_tmp_, rosbag::bagmode::Write);
+  } catch (const rosbag::BagException& e) {
+    output_.release();  // see abandonOutputBag
+    throw std::runtime_error(bag_tmp_ + ": cannot create the output bag: " + e.what());
+  }
+}
+
+template <class Message>
+void BagSession::writeOutput(const std::string& topic, const ros::Time& stamp, const Message& msg) {
+  try {
+    output_->write(topic, stamp, msg);
+  } catch (const rosbag::BagException& e) {
+    const std::string reason = std::string(e.what()) + ", " + std::strerror(errno);
+    abandonOutputBag();
+    throw std::runtime_error(bag_tmp_ + ": cannot write the output bag (" + reason +
+                             "; is the disk full?): removed");
+  }
 }
 
 // ---- The pass over the bag, in the bag's (record-time) order.
@@ -357,7 +394,7 @@ void BagSession::passOverBag() {
   bag_duration_ = std::max(1e-9, view.getEndTime().toSec() - bag_start_);
   last_report_ = std::chrono::steady_clock::now();
   if (o_.write_bag && !mounts_.configured.transforms.empty())
-    output_.write("/tf_static", view.getBeginTime(), mounts_.configured);
+    writeOutput("/tf_static", view.getBeginTime(), mounts_.configured);
   for (const rosbag::MessageInstance& m : view) {
     ++messages_;
     dispatch(m);
@@ -366,7 +403,7 @@ void BagSession::passOverBag() {
       last_status_time_ = bag_time;
       for (Filter& f : filters_)
         if (!f.without_map)
-          output_.write("/" + f.name + "/status", m.getTime(), *f.adapter->status(m.getTime()));
+          writeOutput("/" + f.name + "/status", m.getTime(), *f.adapter->status(m.getTime()));
     }
     if (o_.show_progress && messages_ % 2000 == 0) reportProgress(bag_time);
   }
@@ -408,7 +445,7 @@ void BagSession::dispatch(const rosbag::MessageInstance& m) {
   } else if (topic == in_.truth_odometry) {
     if (auto msg = m.instantiate<nav_msgs::Odometry>()) {
       truth_odometry_.append(ae::trajectorySampleFromOdometry(*msg));
-      if (o_.write_bag) output_.write(topic, m.getTime(), *msg);
+      if (o_.write_bag) writeOutput(topic, m.getTime(), *msg);
     }
   } else if (topic == in_.truth_prism) {
     if (auto msg = m.instantiate<geometry_msgs::PointStamped>()) {
@@ -416,11 +453,11 @@ void BagSession::dispatch(const rosbag::MessageInstance& m) {
       s.t = msg->header.stamp.toSec();
       s.position = Eigen::Vector3d(msg->point.x, msg->point.y, msg->point.z);
       prism_.append(s);
-      if (o_.write_bag) output_.write(topic, m.getTime(), *msg);
+      if (o_.write_bag) writeOutput(topic, m.getTime(), *msg);
     }
   } else if (topic == in_.tf_static && o_.write_bag) {
     if (auto msg = m.instantiate<tf2_msgs::TFMessage>())
-      output_.write("/tf_static", m.getTime(), *msg);
+      writeOutput("/tf_static", m.getTime(), *msg);
   }
 }
 
@@ -462,7 +499,7 @@ void BagSession::drain(Filter& f) {
     f.trajectory.append(s);
     if (f.fed_by_map && s.t >= f.last_offset_t + 1.0) recordOffsets(&f, s.t);
     if (f.without_map) continue;
-    if (o_.write_bag) output_.write("/" + f.name + "/odometry", odom->header.stamp, *odom);
+    if (o_.write_bag) writeOutput("/" + f.name + "/odometry", odom->header.stamp, *odom);
     if (&f != pose_source_) continue;
     if (o_.write_bag) writePoseSourceTf(*odom, s.position);
     if (assembler_) assembler_->addPoseSample(s.t, s.position, s.attitude);
@@ -481,7 +518,7 @@ void BagSession::writePoseSourceTf(const nav_msgs::Odometry& odom, const Eigen::
   t.transform.translation.z = p.z();
   t.transform.rotation = odom.pose.pose.orientation;
   tf.transforms.push_back(t);
-  output_.write("/tf", odom.header.stamp, tf);
+  writeOutput("/tf", odom.header.stamp, tf);
 }
 
 // The filter's online GPS offset and map offset (ENU), 1 Hz, in the columns of
@@ -531,7 +568,7 @@ void BagSession::processSweep(la::Sweep& sweep) {
   ++sweeps_;
   sweep_points_ += sweep.points.size();
   const sensor_msgs::PointCloud2Ptr cloud = la::toPointCloud2(sweep, laser_frames_.fixed_frame);
-  if (o_.write_bag && o_.bag_sweeps) output_.write("/laser/sweep", cloud->header.stamp, *cloud);
+  if (o_.write_bag && o_.bag_sweeps) writeOutput("/laser/sweep", cloud->header.stamp, *cloud);
   if (!maintainer_) return;
   mm::Sweep map_sweep;
   std::string error;
@@ -583,7 +620,7 @@ void BagSession::fuseRegistration(const mm::SweepOutcome& out, const ros::Time& 
   // Fused at once: the filters are ahead of the sweep's stamp, and bridge the delay.
   for (Filter& f : filters_)
     if (f.fed_by_map) f.adapter->onMapFix(icp);
-  if (o_.write_bag) output_.write("/icp_odom", icp.header.stamp, icp);
+  if (o_.write_bag) writeOutput("/icp_odom", icp.header.stamp, icp);
 }
 
 void BagSession::reportProgress(double bag_time) {
@@ -625,12 +662,11 @@ void BagSession::checkFilters() const {
 
 void BagSession::writeTrajectories() {
   for (const Filter& f : filters_) {
-    ae::writeTum(o_.output_dir + "/trajectories/" + f.name + ".tum", f.trajectory);
-    ae::writeFileAtomically(o_.output_dir + "/trajectories/" + f.name + ".csv",
+    ae::writeTum(outputFile("trajectories/" + f.name + ".tum"), f.trajectory);
+    ae::writeFileAtomically(outputFile("trajectories/" + f.name + ".csv"),
                             ae::toTrajectoryCsv(f.trajectory));
     if (f.fed_by_map)
-      ae::writeFileAtomically(o_.output_dir + "/online_offsets_" + f.name + ".csv",
-                              f.offsets.str());
+      ae::writeFileAtomically(outputFile("online_offsets_" + f.name + ".csv"), f.offsets.str());
   }
 }
 
@@ -658,8 +694,8 @@ void BagSession::moveGpsToBaseLink(const ae::Trajectory& truth) {
       truth_has_attitude ? &truth : (pose_source_ ? &pose_source_->trajectory : nullptr);
   gps_ = ae::mountedPointToBaseLink(gps_, lever_base, attitude, attitude != nullptr,
                                     ae::AlignmentOptions());
-  ae::writeTum(o_.output_dir + "/trajectories/gps.tum", gps_);
-  ae::writeFileAtomically(o_.output_dir + "/trajectories/gps.csv", ae::toTrajectoryCsv(gps_));
+  ae::writeTum(outputFile("trajectories/gps.tum"), gps_);
+  ae::writeFileAtomically(outputFile("trajectories/gps.csv"), ae::toTrajectoryCsv(gps_));
 }
 
 std::string BagSession::estimatorsMarkdown(ProcessSummary* summary) const {
@@ -706,12 +742,10 @@ std::string BagSession::truthMarkdown(const ae::Trajectory& truth,
   ae::EvaluationOptions eval;
   eval.discontinuity_period = o_.discontinuity_period_s;
   const ae::EvaluationReport report = ae::evaluate(truth, gps_, estimates, eval);
-  ae::writeTum(o_.output_dir + "/trajectories/ground_truth.tum", truth);
-  ae::writeFileAtomically(o_.output_dir + "/trajectories/ground_truth.csv",
-                          ae::toTrajectoryCsv(truth));
-  ae::writeFileAtomically(o_.output_dir + "/metrics.csv", report.toCsv());
-  ae::writeFileAtomically(o_.output_dir + "/evaluation.md",
-                          "# Evaluation\n\n" + report.toMarkdown());
+  ae::writeTum(outputFile("trajectories/ground_truth.tum"), truth);
+  ae::writeFileAtomically(outputFile("trajectories/ground_truth.csv"), ae::toTrajectoryCsv(truth));
+  ae::writeFileAtomically(outputFile("metrics.csv"), report.toCsv());
+  ae::writeFileAtomically(outputFile("evaluation.md"), "# Evaluation\n\n" + report.toMarkdown());
   std::ostringstream md;
   md << std::setprecision(4) << "\n## Against ground truth (" << o_.truth_source
      << ")\n\n| series | median e_pos [m] | "
@@ -779,20 +813,20 @@ std::string BagSession::writeMapAndDescribe() const {
     const mm::SessionOptimisation graph = maintainer_->optimiseSession();
     pose_graph_line = describeOptimisation(graph);
     if (graph.optimised)
-      ae::writeFileAtomically(o_.output_dir + "/sweep_poses.csv", sweepPosesCsv(graph));
+      ae::writeFileAtomically(outputFile("sweep_poses.csv"), sweepPosesCsv(graph));
   }
   const mm::PointMap& map = maintainer_->map();
   const auto static_idx = map.staticIndices();
   const auto dynamic_idx = map.dynamicIndices();
-  mm::saveMap(map, o_.output_dir + "/map.pcd");
-  ae::writeFileAtomically(o_.output_dir + "/registrations.csv", registrations_csv_.str());
+  mm::saveMap(map, outputFile("map.pcd"));
+  ae::writeFileAtomically(outputFile("registrations.csv"), registrations_csv_.str());
   if (std::isfinite(map_started_at_s_)) {
     std::ostringstream started;
     started << std::setprecision(17) << map_started_at_s_ << '\n';
-    ae::writeFileAtomically(o_.output_dir + "/map_started_at.txt", started.str());
+    ae::writeFileAtomically(outputFile("map_started_at.txt"), started.str());
   }
-  mm::saveMap(map, o_.output_dir + "/map_static.pcd", &static_idx);
-  mm::saveMap(map, o_.output_dir + "/map_dynamic.pcd", &dynamic_idx);
+  mm::saveMap(map, outputFile("map_static.pcd"), &static_idx);
+  mm::saveMap(map, outputFile("map_dynamic.pcd"), &dynamic_idx);
   std::ostringstream md;
   md << std::setprecision(4) << "\n## Map\n\n"
      << map.size() << " points (" << static_idx.size() << " static, " << dynamic_idx.size()
@@ -827,10 +861,64 @@ std::string BagSession::mapFixesMarkdown() const {
 }
 
 void BagSession::closeOutputBag() {
-  if (!o_.write_bag) return;
-  output_.close();
+  if (!output_) return;
+  try {
+    output_->close();  // writes the index: the disk may fill here too
+  } catch (const rosbag::BagException& e) {
+    const std::string reason = e.what();
+    abandonOutputBag();
+    throw std::runtime_error(bag_tmp_ + ": cannot write the output bag's index (" + reason +
+                             "; is the disk full?): removed");
+  }
+  output_.reset();
   if (std::rename(bag_tmp_.c_str(), bag_path_.c_str()) != 0)
-    throw std::runtime_error(bag_path_ + ": cannot move the output bag into place");
+    throw std::runtime_error(bag_path_ +
+                             ": cannot move the output bag into place: " + std::strerror(errno));
+  written_.insert("output.bag");
+}
+
+// A rosbag::Bag that failed to write throws again from its destructor (close() writes the index),
+// which would terminate the process: it is released unclosed on purpose (the process ends soon;
+// its descriptor goes with it) and the partial file is removed so that it cannot fill the disk
+// or be taken for a result.
+void BagSession::abandonOutputBag() {
+  if (!output_) return;
+  output_.release();
+  // Truncated first: the blocks of a file still open are freed only then, and the manifest that
+  // says why the run failed needs them on a full disk.
+  if (::truncate(bag_tmp_.c_str(), 0) != 0) {
+    // Nothing more to free; the unlink below still removes the name.
+  }
+  ::unlink(bag_tmp_.c_str());
+}
+
+std::string BagSession::outputFile(const std::string& relative) const {
+  written_.insert(relative);
+  return o_.output_dir + "/" + relative;
+}
+
+// manifest.yaml says whether the folder holds one whole run: written first (complete: false) so
+// that a run killed at any point leaves a folder that says so, rewritten at the end with the
+// files of the run (a re-run into a used folder may leave older ones beside them).
+void BagSession::writeManifest(bool complete, const std::string& error) const {
+  auto quoted = [](const std::string& text) {
+    std::string q = "\"";
+    for (char c : text) {
+      if (c == '"' || c == '\\') q += '\\';
+      q += c == '\n' ? ' ' : c;
+    }
+    return q + "\"";
+  };
+  std::ostringstream y;
+  y << "# process_bag run folder. complete: false while the run goes on, after a failure (error\n"
+       "# says why) or when it was killed; true once every file listed was written.\n"
+    << "complete: " << (complete ? "true" : "false") << "\n"
+    << "input: " << quoted(o_.input_bag) << "\n"
+    << "previous_map: " << quoted(o_.previous_map) << "\n"
+    << "error: " << quoted(error) << "\n"
+    << "files:" << (written_.empty() ? " []" : "") << "\n";
+  for (const std::string& f : written_) y << "  - " << quoted(f) << "\n";
+  ae::writeFileAtomically(o_.output_dir + "/manifest.yaml", y.str());
 }
 
 }  // namespace asv_headless

@@ -58,7 +58,8 @@ class BagSession {
   void anchorContinuedMap();
   void openOutputs();
 
-  // ---- The pass over the bag.
+  // ---- The pass over the bag, then the results.
+  ProcessSummary passAndWriteResults();
   void passOverBag();
   void dispatch(const rosbag::MessageInstance& m);
   void onImu(const sensor_msgs::Imu& msg);
@@ -86,6 +87,12 @@ class BagSession {
   std::string writeMapAndDescribe() const;
   std::string mapFixesMarkdown() const;
   void closeOutputBag();
+  void abandonOutputBag();
+  template <class Message>
+  void writeOutput(const std::string& topic, const ros::Time& stamp, const Message& msg);
+  /// `relative` in the output folder, listed in the manifest.
+  std::string outputFile(const std::string& relative) const;
+  void writeManifest(bool complete, const std::string& error) const;
 
   const ProcessOptions& o_;
   const InputOptions& in_;
@@ -107,7 +114,8 @@ class BagSession {
   std::string anchor_note_ = "new map: anchored to the pose source's estimate when it started";
 
   std::string bag_path_, bag_tmp_;
-  rosbag::Bag output_;
+  std::unique_ptr<rosbag::Bag> output_;    // null: no output bag (or abandoned after a failure)
+  mutable std::set<std::string> written_;  // files of this run, relative to the output folder
 
   asv_evaluation::Trajectory truth_odometry_{"ground_truth"}, prism_{"prism"}, gps_{"gps"};
   std::string gps_frame_;  // frame_id of the first fix: the antenna, mounted per /tf_static

@@ -528,6 +528,92 @@ TEST_F(ProcessBag, ABagCutShortGetsTheReindexHint) {
   EXPECT_TRUE(std::ifstream(dir + "/summary.md").good());
 }
 
+// Files left in a folder that a run must not leave: partial bags and atomic-writer temporaries.
+std::vector<std::string> leftovers(const std::string& dir) {
+  const std::string list = dir + ".leftovers";
+  run("find " + dir + " -name '*.partial' -o -name '*.tmp.*' > " + list + " 2>/dev/null");
+  std::vector<std::string> files;
+  std::ifstream in(list);
+  for (std::string line; std::getline(in, line);) files.push_back(line);
+  return files;
+}
+
+// A disk that fills during the run, as a file-size limit (RLIMIT_FSIZE with SIGXFSZ ignored: the
+// writes fail with EFBIG as they would with ENOSPC, without mounting a small file system): a
+// non-zero exit naming the file and the reason, no partial file left, the folder's manifest says
+// the run is incomplete and why, and a map continued in place is the previous one, intact.
+TEST_F(ProcessBag, AFullDiskFailsWithTheReasonLosingNothing) {
+  auto limited = [&](const std::string& args, const std::string& log) {
+    return run("sh -c \"ulimit -f 2048; trap '' XFSZ; exec " + std::string(PROCESS_BAG_EXECUTABLE) +
+               " --quiet " + args + "\" > " + log + " 2>&1");
+  };
+  // While output.bag is written (2 MB: the bag of this mission is ~40 MB).
+  const std::string dir = kWork + "/full_bag";
+  EXPECT_EQ(limited("--config " + config() + " --input " + kWork + "/mission.bag --output " + dir,
+                    dir + ".txt"),
+            1);
+  const std::string out = readFile(dir + ".txt");
+  EXPECT_NE(out.find("cannot write the output bag"), std::string::npos) << out;
+  EXPECT_NE(out.find("File too large"), std::string::npos) << out;
+  EXPECT_TRUE(leftovers(dir).empty()) << leftovers(dir).front();
+  const std::string manifest = readFile(dir + "/manifest.yaml");
+  EXPECT_NE(manifest.find("complete: false"), std::string::npos) << manifest;
+  EXPECT_NE(manifest.find("cannot write the output bag"), std::string::npos) << manifest;
+
+  // While the map is written, continued in its own folder (no output bag).
+  const std::string in_place = kWork + "/full_map";
+  ASSERT_EQ(run("rm -rf " + in_place + " && mkdir -p " + in_place + " && cp " + kWork +
+                "/a/map.pcd " + in_place + "/map.pcd"),
+            0);
+  const std::string no_bag = replaced(readFile(config()), "write_bag: true", "write_bag: false");
+  ASSERT_FALSE(no_bag.empty());
+  std::ofstream(kWork + "/no_bag.yaml") << no_bag;
+  const std::string map_before = readFile(in_place + "/map.pcd");
+  ASSERT_GT(map_before.size(), 2048u * 1024u) << "the map must be larger than the limit";
+  EXPECT_EQ(limited("--config " + kWork + "/no_bag.yaml --input " + kWork + "/mission.bag " +
+                        "--previous-map " + in_place + "/map.pcd --output " + in_place,
+                    in_place + ".txt"),
+            1);
+  const std::string map_out = readFile(in_place + ".txt");
+  EXPECT_NE(map_out.find("File too large"), std::string::npos) << map_out;
+  EXPECT_TRUE(leftovers(in_place).empty()) << leftovers(in_place).front();
+  EXPECT_EQ(readFile(in_place + "/map.pcd"), map_before) << "the previous map was touched";
+  EXPECT_NE(readFile(in_place + "/manifest.yaml").find("complete: false"), std::string::npos);
+  // ... and it still loads: the same run without the limit continues it.
+  EXPECT_EQ(run(std::string(PROCESS_BAG_EXECUTABLE) + " --quiet --config " + kWork +
+                "/no_bag.yaml --input " + kWork + "/mission.bag --previous-map " + in_place +
+                "/map.pcd --output " + in_place + " > " + in_place + "_again.txt 2>&1"),
+            0)
+      << readFile(in_place + "_again.txt");
+  EXPECT_NE(readFile(in_place + "/manifest.yaml").find("complete: true"), std::string::npos);
+}
+
+// SIGKILL at several points of a run: the folder is absent, empty, or its manifest says the run
+// is incomplete, unless the run had finished (then complete, with its files listed).
+TEST_F(ProcessBag, AKilledRunLeavesAFolderThatSaysSo) {
+  for (const char* after_s : {"0.3", "1", "2", "3.5"}) {
+    const std::string dir = kWork + "/killed_" + after_s;
+    const int status = run("timeout -s KILL " + std::string(after_s) + " " +
+                           PROCESS_BAG_EXECUTABLE + " --quiet --config " + config() + " --input " +
+                           kWork + "/mission.bag --output " + dir + " > " + dir + ".txt 2>&1");
+    const std::string manifest = readFile(dir + "/manifest.yaml");
+    if (status == 0) {
+      EXPECT_NE(manifest.find("complete: true"), std::string::npos) << after_s << manifest;
+      EXPECT_NE(manifest.find("\"summary.md\""), std::string::npos) << manifest;
+      continue;
+    }
+    EXPECT_EQ(status, 137) << "killed after " << after_s << " s: " << readFile(dir + ".txt");
+    std::printf("killed after %s s: %s\n", after_s,
+                manifest.empty() ? "no manifest" : "manifest says incomplete");
+    if (manifest.empty()) {
+      EXPECT_NE(run("ls -A " + dir + " 2>/dev/null | grep -q ."), 0)
+          << dir << " holds files but no manifest";
+    } else {
+      EXPECT_NE(manifest.find("complete: false"), std::string::npos) << after_s << manifest;
+    }
+  }
+}
+
 TEST(ProcessBagInput, RefusesABagWithoutGpsNamingTheTopic) {
   const std::string dir = kWork + "_refuse";
   ASSERT_EQ(run("rm -rf " + dir + " && mkdir -p " + dir), 0);
