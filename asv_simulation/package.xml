@@ -20,6 +20,7 @@
   <depend>geometry_msgs</depend>
   <depend>nav_msgs</depend>
   <depend>nodelet</depend>
+  <!-- rosbag: the C++ bag writer and, on Noetic, the Python module of scripts/plot_mission.py -->
   <depend>rosbag</depend>
   <depend>roscpp</depend>
   <depend>sensor_msgs</depend>
@@ -29,7 +30,6 @@
   <build_depend>benchmark</build_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
-  <exec_depend>python3-rosbag</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
 

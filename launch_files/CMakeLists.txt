@@ -19,4 +19,9 @@ if(CATKIN_ENABLE_TESTING)
   foreach(filter ic mb3d mbcf)
     roslaunch_add_file_check(launch/replay_${filter}.launch bag:=/tmp/none.bag)
   endforeach()
+  # Every dependency of every package.xml of the repository is one of its packages or a key of
+  # tools/rosdep_keys.txt (checked against ros/rosdistro), so that rosdep install resolves them.
+  add_test(NAME rosdep_keys
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/../tools/check_rosdep_keys.py
+            ${CMAKE_CURRENT_SOURCE_DIR}/..)
 endif()

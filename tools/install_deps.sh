@@ -12,6 +12,12 @@ packages=(
   libtf2-geometry-msgs-dev libtf2-sensor-msgs-dev tf2-tools libsensor-msgs-dev
   libgeometry-msgs-dev libnav-msgs-dev libmessage-filters-dev liblaser-geometry-dev
   libdiagnostic-updater-dev ros-robot-state-publisher rosbash python3-nose libstd-srvs-dev
+  # Python modules of the types the nodes publish and offer (nodelet: the manager's list/load),
+  # for rostopic echo, rosservice call and rosrun tf2_tools echo.py; the C++ packages above do
+  # not bring them
+  python3-std-msgs python3-geometry-msgs python3-sensor-msgs python3-nav-msgs
+  python3-diagnostic-msgs python3-std-srvs python3-tf2-msgs python3-tf2-ros python3-rosgraph-msgs
+  python3-nodelet
   # algorithms
   libeigen3-dev libpcl-dev libpcl-conversions-dev libpcl-ros-dev libceres-dev
   libgeographiclib-dev libproj-dev proj-bin libopencv-dev libyaml-cpp-dev
