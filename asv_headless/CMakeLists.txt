@@ -58,6 +58,23 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_cli_help test/test_cli_help.cpp)
   target_link_libraries(test_cli_help ${GTEST_MAIN_LIBRARIES})
 
+  # The live graph on a replayed bag: boat.launch with simulated time, a 90 s simulated mission
+  # played with rosbag play --clock at twice real time (pose error, sweeps, registrations, map saved and loaded).
+  find_package(rostest REQUIRED)
+  set(_replay_bag ${CMAKE_CURRENT_BINARY_DIR}/replay_windy_90s.bag)
+  set(_windy ${CMAKE_CURRENT_SOURCE_DIR}/../asv_simulation/config/scenarios/windy_waves.yaml)
+  add_custom_command(OUTPUT ${_replay_bag}
+    COMMAND simulate_mission --scenario ${_windy} --output ${_replay_bag} --duration 90 --seed 2
+    DEPENDS simulate_mission ${_windy}
+    COMMENT "${PROJECT_NAME}: simulating the 90 s replay test bag")
+  add_custom_target(${PROJECT_NAME}_replay_bag DEPENDS ${_replay_bag})
+  add_executable(test_replay_mission EXCLUDE_FROM_ALL test/test_replay_mission.cpp)
+  target_link_libraries(test_replay_mission ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
+  add_dependencies(test_replay_mission ${PROJECT_NAME}_replay_bag ${catkin_EXPORTED_TARGETS})
+  add_dependencies(tests test_replay_mission)
+  add_rostest(test/replay_mission.test ARGS bag:=${_replay_bag} duration_s:=90
+    DEPENDENCIES test_replay_mission)
+
   # score_map's scorer on maps cast on the scene's surfaces with a known offset and known states.
   catkin_add_gtest(test_map_truth_score test/test_map_truth_score.cpp)
   target_include_directories(test_map_truth_score PRIVATE src)

@@ -29,6 +29,7 @@
   <depend>tf2</depend>
   <depend>tf2_msgs</depend>
   <exec_depend>launch_files</exec_depend>
+  <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>yaml-cpp</test_depend>
 </package>
