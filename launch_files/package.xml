@@ -5,7 +5,7 @@
   <version>0.1.0</version>
   <description>
     Deployment and bag-processing launch files of the ASV stack: boat.launch (one nodelet manager
-    with the estimators and the laser assembler, map maintenance beside it), bag replay with
+    with the estimators, the laser assembler and map maintenance), bag replay with
     simulated time, one replay per filter, and the vessel description (URDF) that publishes the
     mounting transforms.
   </description>

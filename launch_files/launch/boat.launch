@@ -1,6 +1,6 @@
 <launch>
-  <!-- Deployment on the boat: one nodelet manager hosts the selected estimator(s) and the laser
-       assembler (zero-copy between them); map maintenance runs beside them. Sensor drivers are
+  <!-- Deployment on the boat: one nodelet manager hosts the selected estimator(s), the laser
+       assembler and map maintenance (zero-copy between them). Sensor drivers are
        started separately and publish the topics of docs/conventions.md, or the ones named by the
        *_topic arguments (another vessel's drivers). -->
   <arg name="estimator" default="mbcf" doc="ic | mb3d | mbcf | all (all: mbcf publishes TF)"/>
@@ -47,7 +47,9 @@
     <arg name="encoder_topic" value="$(arg encoder_topic)"/>
   </include>
 
+  <!-- In the same manager: the sweeps reach the map as shared pointers, not over TCP. -->
   <include if="$(arg map)" file="$(find asv_map_maintenance)/launch/map_maintenance.launch">
     <arg name="config_file" value="$(arg map_config)"/>
+    <arg name="manager" value="$(arg manager)"/>
   </include>
 </launch>
