@@ -74,6 +74,9 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(tests test_replay_mission)
   add_rostest(test/replay_mission.test ARGS bag:=${_replay_bag} duration_s:=90
     DEPENDENCIES test_replay_mission)
+  # ... and with the live map-fix loop closed (boat.launch map_feedback).
+  add_rostest(test/replay_mission.test ARGS bag:=${_replay_bag} duration_s:=90 map_feedback:=true
+    DEPENDENCIES test_replay_mission)
 
   # score_map's scorer on maps cast on the scene's surfaces with a known offset and known states.
   catkin_add_gtest(test_map_truth_score test/test_map_truth_score.cpp)

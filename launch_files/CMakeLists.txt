@@ -14,6 +14,8 @@ if(CATKIN_ENABLE_TESTING)
   roslaunch_add_file_check(launch/boat.launch estimator:=all use_sim_time:=true
     imu_topic:=/xsens/imu gps_topic:=/ublox/fix compass_topic:=/hdg thrusters_topic:=/cmd
     scan_topic:=/hokuyo/scan encoder_topic:=/hokuyo/nod)
+  roslaunch_add_file_check(launch/boat.launch map_feedback:=true)
+  roslaunch_add_file_check(launch/boat.launch estimator:=all map_feedback:=true)
   roslaunch_add_file_check(launch/vessel_description.launch)
   roslaunch_add_file_check(launch/replay_bag.launch bag:=/tmp/none.bag)
   foreach(filter ic mb3d mbcf)

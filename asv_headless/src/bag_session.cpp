@@ -585,11 +585,9 @@ void BagSession::processSweep(la::Sweep& sweep) {
     // The estimator carries the map's offset and fuses the registrations: the correction from
     // its world frame to the map's is its offset estimate, not the maintainer's last
     // registration, which the estimator has already absorbed.
-    const asv_estimation::NavState st = pose_source_->adapter->filter().state();
-    Eigen::Isometry3d in_map = prior_pose;
-    if (st.map_offset_known)
-      in_map.translation() += asv_estimation::frames::enuFromNed(st.map_offset_ned);
-    maintainer_->correctPose(in_map, prior_pose);
+    Eigen::Vector3d offset_enu = Eigen::Vector3d::Zero();
+    pose_source_->adapter->mapOffsetEnu(&offset_enu);  // zero until the map is anchored
+    maintainer_->correctPoseByOffset(offset_enu, prior_pose);
   }
   const mm::SweepOutcome out = maintainer_->processSweep(std::move(map_sweep), prior_pose);
   if (!out.processed) {

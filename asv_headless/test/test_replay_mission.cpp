@@ -3,6 +3,7 @@
 // pose against the simulated truth, sweeps assembled, registrations accepted by the map node, and
 // a map saved through its service that loads again.
 #include <asv_map_maintenance/MapFile.h>
+#include <asv_msgs/EstimatorStatus.h>
 #include <gtest/gtest.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
@@ -11,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -20,11 +22,13 @@
 
 namespace {
 
-double g_duration_s = 0.0;  // [s] of the played mission (the test's argument)
+double g_duration_s = 0.0;    // [s] of the played mission (the test's first argument)
+bool g_map_feedback = false;  // boat.launch map_feedback (second argument)
 
 struct Recorder {
   std::map<double, Eigen::Vector3d> truth, estimate;  // stamp [s] -> position [m], map frame
   std::size_t sweeps = 0, registrations = 0;
+  std::uint64_t map_fixes_fused = 0;  // MBCF's map_fix accepted count, from its status
   static Eigen::Vector3d position(const nav_msgs::Odometry& m) {
     return Eigen::Vector3d(m.pose.pose.position.x, m.pose.pose.position.y, m.pose.pose.position.z);
   }
@@ -36,6 +40,10 @@ struct Recorder {
   }
   void onSweep(const sensor_msgs::PointCloud2::ConstPtr&) { ++sweeps; }
   void onRegistration(const nav_msgs::Odometry::ConstPtr&) { ++registrations; }
+  void onStatus(const asv_msgs::EstimatorStatus::ConstPtr& m) {
+    for (const auto& s : m->sensors)
+      if (s.sensor == "map_fix") map_fixes_fused = s.accepted;
+  }
   /// Horizontal distance of each estimate to the truth sample nearest in time (within 20 ms).
   std::vector<double> horizontalErrors() const {
     std::vector<double> errors;
@@ -57,7 +65,8 @@ TEST(ReplayMission, BoatLaunchFollowsTheTruthAssemblesRegistersAndSavesAMap) {
   ros::Subscriber subs[] = {nh.subscribe("/ground_truth/odometry", 200, &Recorder::onTruth, &r),
                             nh.subscribe("/mbcf/odometry", 200, &Recorder::onEstimate, &r),
                             nh.subscribe("/laser/sweep", 5, &Recorder::onSweep, &r),
-                            nh.subscribe("/icp_odom", 20, &Recorder::onRegistration, &r)};
+                            nh.subscribe("/icp_odom", 20, &Recorder::onRegistration, &r),
+                            nh.subscribe("/mbcf/status", 5, &Recorder::onStatus, &r)};
   // Until the played mission's end (sim time from the bag's /clock), at most 150 s of wall time.
   const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(150.0);
   double first_truth_s = -1.0;
@@ -85,6 +94,12 @@ TEST(ReplayMission, BoatLaunchFollowsTheTruthAssemblesRegistersAndSavesAMap) {
   // time, must make at least half of them (the first sweep starts the map).
   EXPECT_GE(r.sweeps, 8u);
   EXPECT_GE(r.registrations, 4u);
+  // The loop closed: MBCF fuses the registrations (the map node corrects its prior by MBCF's
+  // map offset instead of its own last registration); open, it fuses none.
+  if (g_map_feedback)
+    EXPECT_GE(r.map_fixes_fused, 3u);
+  else
+    EXPECT_EQ(r.map_fixes_fused, 0u);
 
   const std::string path = ::testing::TempDir() + "asv_replay_map.pcd";
   std::remove(path.c_str());
@@ -106,5 +121,6 @@ int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   ros::init(argc, argv, "test_replay_mission");
   if (argc > 1) g_duration_s = std::atof(argv[1]);
+  if (argc > 2) g_map_feedback = std::string(argv[2]) == "true";
   return RUN_ALL_TESTS();
 }

@@ -89,6 +89,13 @@ void MapMaintainer::correctPose(const Eigen::Isometry3d& pose,
   correction_ = pose * prior_pose.inverse();
 }
 
+void MapMaintainer::correctPoseByOffset(const Eigen::Vector3d& offset_m,
+                                        const Eigen::Isometry3d& prior_pose) {
+  Eigen::Isometry3d in_map = prior_pose;
+  in_map.translation() += offset_m;
+  correctPose(in_map, prior_pose);
+}
+
 void MapMaintainer::saveMap(const std::string& path) const {
   asv_map_maintenance::saveMap(*map_, path);
 }

@@ -9,6 +9,12 @@
   <arg name="map" default="true" doc="run map maintenance"/>
   <arg name="manager" default="asv_manager"/>
   <arg name="use_sim_time" default="false" doc="true when a bag is played with rosbag play --clock"/>
+  <arg name="map_feedback" default="false"
+       doc="the pose source (mbcf, or mb3d) fuses the map node's registrations as map fixes on a new map; the node then corrects its prior by that filter's map offset"/>
+  <!-- The filter whose TF assembles the laser and priors the map: MBCF with estimator all. -->
+  <arg name="pose_source" value="$(eval 'mbcf' if estimator == 'all' else estimator)"/>
+  <arg name="checked_feedback"
+       value="$(eval map_feedback and pose_source == 'ic' and map_feedback_needs_mb3d_or_mbcf)"/>
   <!-- Configuration files (strict YAML: a missing or unknown key stops the nodelet naming it). -->
   <arg name="ic_config" default="$(find asv_estimation)/config/ic.yaml"/>
   <arg name="mb3d_config" default="$(find asv_estimation)/config/mb3d.yaml" doc="model.thrust_commands false for a boat without a thrust log"/>
@@ -37,6 +43,8 @@
     <arg name="gps_topic" value="$(arg gps_topic)"/>
     <arg name="compass_topic" value="$(arg compass_topic)"/>
     <arg name="thrusters_topic" value="$(arg thrusters_topic)"/>
+    <arg name="map_fix_topic" value="$(eval '/icp_odom' if map_feedback else '/map_fix')"/>
+    <arg name="new_map" value="$(arg map_feedback)"/>
   </include>
 
   <include if="$(arg laser)" file="$(find asv_laser_assembler)/launch/assembler.launch">
@@ -51,5 +59,7 @@
   <include if="$(arg map)" file="$(find asv_map_maintenance)/launch/map_maintenance.launch">
     <arg name="config_file" value="$(arg map_config)"/>
     <arg name="manager" value="$(arg manager)"/>
+    <arg name="prior_offset_topic"
+         value="$(eval '/' + pose_source + '/map_offset' if map_feedback else '')"/>
   </include>
 </launch>

@@ -156,6 +156,13 @@ bool EstimatorAdapter::anchorMapToEstimateOf(const Estimator& map_builder) {
                                              filter_->state().position_ned);
 }
 
+bool EstimatorAdapter::mapOffsetEnu(Eigen::Vector3d* offset_enu) const {
+  const NavState st = filter_->state();
+  *offset_enu =
+      st.map_offset_known ? frames::enuFromNed(st.map_offset_ned) : Eigen::Vector3d::Zero();
+  return st.map_offset_known;
+}
+
 void EstimatorAdapter::setMapOffsetPrior(const Eigen::Vector3d& offset_enu,
                                          const Eigen::Matrix3d& covariance_enu) {
   filter_->setMapOffsetPrior(frames::nedFromEnu(offset_enu),

@@ -14,6 +14,7 @@
 #include <asv_msgs/EstimatorStatus.h>
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/TransformStamped.h>
+#include <geometry_msgs/Vector3Stamped.h>
 #include <nav_msgs/Odometry.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
@@ -81,6 +82,9 @@ struct FilterRosWrapper<FilterT>::Impl {
     if (adapter->usesMapFixes()) {
       setUpMapAnchor();
       map_fix_sub = nh.subscribe("/map_fix", 10, &Impl::onMapFix, this);
+      // For the map node fed by this filter's TF (its prior_offset_topic): the correction of its
+      // prior into the map, so that it does not apply its own last registration again.
+      map_offset_pub = pnh.advertise<geometry_msgs::Vector3Stamped>("map_offset", 2);
     }
 
     diagnostics.setHardwareID(std::string("asv_estimation/") + adapter->filter().name());
@@ -171,7 +175,9 @@ struct FilterRosWrapper<FilterT>::Impl {
       anchor_at_first_fix = false;
       NODELET_INFO("%s: new map anchored to the current estimate", name.c_str());
     }
-    if (!adapter->onMapFix(*msg)) {
+    if (adapter->onMapFix(*msg)) {
+      publishMapOffset(msg->header.stamp);
+    } else {
       NODELET_WARN_THROTTLE(5.0, "%s: map fix in frames %s -> %s dropped (expected %s -> %s)",
                             name.c_str(), msg->header.frame_id.c_str(), msg->child_frame_id.c_str(),
                             adapter->output().world_frame_id.c_str(),
@@ -197,9 +203,23 @@ struct FilterRosWrapper<FilterT>::Impl {
     }
   }
 
+  /// ~map_offset: map minus world (ENU [m]) once a map is anchored, in the world frame.
+  void publishMapOffset(const ros::Time& stamp) {
+    Eigen::Vector3d offset;
+    if (!map_offset_pub || !adapter->mapOffsetEnu(&offset)) return;
+    geometry_msgs::Vector3Stamped msg;
+    msg.header.stamp = stamp;
+    msg.header.frame_id = adapter->output().world_frame_id;
+    msg.vector.x = offset.x();
+    msg.vector.y = offset.y();
+    msg.vector.z = offset.z();
+    map_offset_pub.publish(msg);
+  }
+
   void onStatusTimer(const ros::TimerEvent&) {
     std::lock_guard<std::mutex> lock(mutex);
     status_pub.publish(adapter->status(ros::Time::now()));
+    publishMapOffset(ros::Time::now());
     // update() publishes only once its own period has elapsed; on this timer of the same period
     // half the calls land just short of it (0.6 Hz measured): this timer is the period.
     diagnostics.force_update();
@@ -219,7 +239,7 @@ struct FilterRosWrapper<FilterT>::Impl {
   diagnostic_updater::Updater diagnostics;
   std::unique_ptr<EstimatorAdapter> adapter;
   EstimatorDiagnostics diagnostic_builder;
-  ros::Publisher odometry_pub, status_pub;
+  ros::Publisher odometry_pub, status_pub, map_offset_pub;
   ros::Subscriber imu_sub, gps_sub, compass_sub, thrust_sub, map_fix_sub;
   bool anchor_at_first_fix = false;  // map_anchor/new_map until the first fix
   ros::Timer status_timer;

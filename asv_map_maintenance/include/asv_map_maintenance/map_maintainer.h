@@ -81,6 +81,13 @@ class MapMaintainer {
   /// Overrides the correction applied to the next priors (an operator's relocalisation):
   /// `pose` is base_link in map at the time of `prior_pose`.
   void correctPose(const Eigen::Isometry3d& pose, const Eigen::Isometry3d& prior_pose);
+  /// When the pose source fuses the registrations itself (an estimator with a map-offset state,
+  /// fed the accepted registrations as map fixes), the prior's correction into the map is that
+  /// estimator's offset estimate (map minus world, [m]), not this maintainer's last registration,
+  /// which the estimator has already absorbed: applied again it would count twice. The
+  /// correction becomes prior_pose moved by `offset_m`. process_bag (map.feedback) and the live
+  /// node (prior_offset_topic) both call this before each sweep.
+  void correctPoseByOffset(const Eigen::Vector3d& offset_m, const Eigen::Isometry3d& prior_pose);
   const Eigen::Isometry3d& correction() const { return correction_; }
 
   /// Atomic save; the map file and the in-memory map stay consistent (throws MapIoError).

@@ -71,6 +71,21 @@ MapMaintenanceRos::MapMaintenanceRos(ros::NodeHandle nh, ros::NodeHandle pnh,
       pnh.advertiseService("correct_pose", &MapMaintenanceRos::onCorrectPose, this));
   // The sweep is always needed (it builds the map), so this subscription is not lazy.
   sweep_sub_ = nh.subscribe("laser/sweep", 2, &MapMaintenanceRos::onSweep, this);
+  // The live map-fix loop (boat.launch map_feedback): the pose source fuses this node's
+  // registrations and publishes its map-offset estimate, which then corrects the prior instead of
+  // the node's own last registration (MapMaintainer::correctPoseByOffset). A deployment choice,
+  // like an estimator's publish_tf: a private parameter, not a key of the map YAML.
+  const std::string offset_topic = pnh.param<std::string>("prior_offset_topic", "");
+  if (!offset_topic.empty()) {
+    prior_offset_sub_ = nh.subscribe<geometry_msgs::Vector3Stamped>(
+        offset_topic, 5, [this](const geometry_msgs::Vector3StampedConstPtr& m) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          prior_offset_m_ = Eigen::Vector3d(m->vector.x, m->vector.y, m->vector.z);
+          have_prior_offset_ = prior_offset_m_.allFinite();
+        });
+    NODELET_INFO("prior corrected by the pose source's map offset on %s (map fixes fed back)",
+                 offset_topic.c_str());
+  }
   // The assembler publishes each sweep's rays without return just before the sweep, same stamp.
   if (maintainer_->params().dynamic.use_no_return_rays) {
     ros::SubscribeOptions options = ros::SubscribeOptions::create<sensor_msgs::PointCloud2>(
@@ -167,6 +182,11 @@ void MapMaintenanceRos::onSweep(const sensor_msgs::PointCloud2ConstPtr& cloud) {
     return;
   }
   std::lock_guard<std::mutex> lock(mutex_);
+  if (prior_offset_sub_) {
+    // Zero until the pose source has anchored the map (its first fix): the prior as it is.
+    maintainer_->correctPoseByOffset(have_prior_offset_ ? prior_offset_m_ : Eigen::Vector3d::Zero(),
+                                     prior);
+  }
   const SweepOutcome out = maintainer_->processSweep(std::move(sweep), prior);
   if (!out.processed) {
     NODELET_WARN_THROTTLE(5.0, "sweep refused: %s (%zu refused so far)", out.error.c_str(),

@@ -9,6 +9,7 @@
 #include <asv_map_maintenance/GetBoundedMap.h>
 #include <asv_map_maintenance/MapFile.h>
 #include <asv_map_maintenance/SetMode.h>
+#include <geometry_msgs/Vector3Stamped.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
@@ -57,6 +58,9 @@ class MapMaintenanceRos {
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
   ros::Subscriber sweep_sub_, no_return_sub_;
+  ros::Subscriber prior_offset_sub_;  // the pose source's map offset (prior_offset_topic)
+  Eigen::Vector3d prior_offset_m_ = Eigen::Vector3d::Zero();  // [m] map minus world, ENU
+  bool have_prior_offset_ = false;
   // The rays arrive on their own queue and thread, so that a sweep callback can wait for them.
   ros::CallbackQueue no_return_queue_;
   std::unique_ptr<ros::AsyncSpinner> no_return_spinner_;

@@ -11,6 +11,9 @@
   <arg name="gps_topic" default="/gps/fix"/>
   <arg name="compass_topic" default="/compass/heading"/>
   <arg name="thrusters_topic" default="/thrusters/command"/>
+  <!-- Map fixes: /map_fix, or the map node's /icp_odom when its registrations are fed back. -->
+  <arg name="map_fix_topic" default="/map_fix"/>
+  <arg name="new_map" default="false" doc="the map node starts a new map from these poses: anchor it at the first fix"/>
   <arg name="all" value="$(eval estimator == 'all')"/>
   <!-- An unknown value stops roslaunch with a NameError naming the accepted values. -->
   <arg name="checked_estimator"
@@ -23,6 +26,8 @@
     <remap from="/gps/fix" to="$(arg gps_topic)"/>
     <remap from="/compass/heading" to="$(arg compass_topic)"/>
     <remap from="/thrusters/command" to="$(arg thrusters_topic)"/>
+    <remap from="/map_fix" to="$(arg map_fix_topic)"/>
+    <param name="map_anchor/new_map" value="$(arg new_map)"/>
     <param name="publish_tf" value="$(eval not all)"/>
   </node>
   <node if="$(eval all or estimator == 'mb3d')" pkg="nodelet" type="nodelet" name="mb3d"
@@ -32,6 +37,8 @@
     <remap from="/gps/fix" to="$(arg gps_topic)"/>
     <remap from="/compass/heading" to="$(arg compass_topic)"/>
     <remap from="/thrusters/command" to="$(arg thrusters_topic)"/>
+    <remap from="/map_fix" to="$(arg map_fix_topic)"/>
+    <param name="map_anchor/new_map" value="$(arg new_map)"/>
     <param name="publish_tf" value="$(eval not all)"/>
   </node>
   <node if="$(eval all or estimator == 'mbcf')" pkg="nodelet" type="nodelet" name="mbcf"
@@ -41,6 +48,8 @@
     <remap from="/gps/fix" to="$(arg gps_topic)"/>
     <remap from="/compass/heading" to="$(arg compass_topic)"/>
     <remap from="/thrusters/command" to="$(arg thrusters_topic)"/>
+    <remap from="/map_fix" to="$(arg map_fix_topic)"/>
+    <param name="map_anchor/new_map" value="$(arg new_map)"/>
     <param name="publish_tf" value="true"/>
   </node>
 </launch>

@@ -67,6 +67,9 @@ class EstimatorAdapter {
   void setMapOffsetPriorFromGpsStatistics() { filter_->setMapOffsetPriorFromGpsStatistics(); }
   /// False for filters without map-offset states (IC) or with map_fix.enabled false.
   bool usesMapFixes() const { return filter_->fusesMapFixes(); }
+  /// The map's offset estimate (map minus world, ENU [m]); false (and zero) until a map is
+  /// anchored.
+  bool mapOffsetEnu(Eigen::Vector3d* offset_enu) const;
   /// End of a recording: releases every buffered measurement.
   void flush();
 
