@@ -55,7 +55,7 @@ StaticTransform readMount(StrictConfig* c, const std::string& frame) {
   StaticTransform t;
   t.parent_frame = "base_link";
   t.child_frame = frame;
-  t.translation_m = vector3(c, "frames." + frame + ".translation", -5.0, 5.0);
+  t.translation_m = vector3(c, "frames." + frame + ".translation", -50.0, 50.0);
   const Eigen::Vector3d rpy =
       vector3(c, "frames." + frame + ".rotation_rpy", -frames::kPi, frames::kPi);
   t.rotation = frames::quaternionFromEulerZyx(rpy.x(), rpy.y(), rpy.z());
@@ -78,25 +78,28 @@ void readVessel(StrictConfig* c, Scenario* s) {
   v.linear_fossen.inertia_kgm2 = vector3(c, "vessel.linear_fossen.inertia", 1e-3, 1e6);
   v.linear_fossen.damping = vector6(c, "vessel.linear_fossen.damping", 0.0, 1e6);
   v.linear_fossen.restoring = vector3(c, "vessel.linear_fossen.restoring", 0.0, 1e6);
-  v.mass_kg = c->getDouble("vessel.mass", 1.0, 10000.0);
-  v.hull_length_m = c->getDouble("vessel.hull_length", 0.1, 50.0);
-  v.hull_beam_m = c->getDouble("vessel.hull_beam", 0.1, 20.0);
-  v.hull_height_m = c->getDouble("vessel.hull_height", 0.05, 10.0);
-  v.cog_from_keel_center_m = vector3(c, "vessel.cog_from_keel_center", -10.0, 10.0);
-  v.inertia_kgm2 = vector3(c, "vessel.inertia", 1e-3, 1e6);
-  v.added_mass = vector6(c, "vessel.added_mass", 0.0, 1e6);
-  v.linear_damping = vector6(c, "vessel.linear_damping", 0.0, 1e6);
-  v.quadratic_damping = vector6(c, "vessel.quadratic_damping", 0.0, 1e6);
+  // The ranges admit hulls from a dinghy to a small ship (ship_swell.yaml: 30 m, 800 t); the
+  // hull checks below catch the absurd combinations.
+  v.mass_kg = c->getDouble("vessel.mass", 1.0, 1e7);
+  v.hull_length_m = c->getDouble("vessel.hull_length", 0.1, 200.0);
+  v.hull_beam_m = c->getDouble("vessel.hull_beam", 0.1, 50.0);
+  v.hull_height_m = c->getDouble("vessel.hull_height", 0.05, 30.0);
+  v.cog_from_keel_center_m = vector3(c, "vessel.cog_from_keel_center", -100.0, 100.0);
+  v.inertia_kgm2 = vector3(c, "vessel.inertia", 1e-3, 1e11);
+  v.added_mass = vector6(c, "vessel.added_mass", 0.0, 1e11);
+  v.linear_damping = vector6(c, "vessel.linear_damping", 0.0, 1e11);
+  v.quadratic_damping = vector6(c, "vessel.quadratic_damping", 0.0, 1e11);
   v.columns_along = c->getInt("vessel.hydrostatic_columns_along", 1, 100);
   v.columns_across = c->getInt("vessel.hydrostatic_columns_across", 1, 100);
+  v.wave_slope_force = c->getBool("vessel.wave_slope_force");
   v.water_density_kgpm3 = c->getDouble("vessel.water_density", 900.0, 1100.0);
   v.gravity_mps2 = c->getDouble("vessel.gravity", 9.7, 9.9);
   v.air_density_kgpm3 = c->getDouble("vessel.air_density", 0.5, 2.0);
-  v.frontal_area_m2 = c->getDouble("vessel.frontal_area", 0.0, 100.0);
-  v.lateral_area_m2 = c->getDouble("vessel.lateral_area", 0.0, 100.0);
+  v.frontal_area_m2 = c->getDouble("vessel.frontal_area", 0.0, 1e4);
+  v.lateral_area_m2 = c->getDouble("vessel.lateral_area", 0.0, 1e4);
   v.drag_coefficient_longitudinal = c->getDouble("vessel.drag_coefficient_longitudinal", 0.0, 3.0);
   v.drag_coefficient_lateral = c->getDouble("vessel.drag_coefficient_lateral", 0.0, 3.0);
-  v.wind_center_of_effort_base_m = vector3(c, "vessel.wind_center_of_effort", -10.0, 10.0);
+  v.wind_center_of_effort_base_m = vector3(c, "vessel.wind_center_of_effort", -100.0, 100.0);
   const std::vector<double> start = c->getDoubleVector("vessel.initial_position", 2, -1e5, 1e5);
   if (start.size() == 2) s->initial_position_map_m = Eigen::Vector2d(start[0], start[1]);
   s->initial_yaw_enu_rad = c->getDouble("vessel.initial_yaw", -frames::kPi, frames::kPi);
@@ -115,11 +118,11 @@ void readVessel(StrictConfig* c, Scenario* s) {
     const std::string p = "thrusters." + name;
     ThrusterParameters t;
     t.name = name;
-    t.position_base_m = vector3(c, p + ".position", -10.0, 10.0);
+    t.position_base_m = vector3(c, p + ".position", -100.0, 100.0);
     t.direction_base = vector3(c, p + ".direction", -1.0, 1.0);
-    t.time_constant_s = c->getDouble(p + ".time_constant", 0.0, 10.0);
-    t.min_thrust_n = c->getDouble(p + ".min_thrust", -10000.0, 0.0);
-    t.max_thrust_n = c->getDouble(p + ".max_thrust", 0.0, 10000.0);
+    t.time_constant_s = c->getDouble(p + ".time_constant", 0.0, 30.0);
+    t.min_thrust_n = c->getDouble(p + ".min_thrust", -1e7, 0.0);
+    t.max_thrust_n = c->getDouble(p + ".max_thrust", 0.0, 1e7);
     if (std::abs(t.direction_base.norm() - 1.0) > 1e-6)
       c->addError(p + ".direction", "must be a unit vector");
     v.thrusters.push_back(t);
@@ -131,7 +134,8 @@ void readVessel(StrictConfig* c, Scenario* s) {
 void readEnvironment(StrictConfig* c, Scenario* s) {
   WaveParameters& w = s->waves;
   w.enabled = c->getBool("waves.enabled");
-  w.significant_height_m = c->getDouble("waves.significant_height", 0.0, 2.0);
+  // Up to 5 m: swell for a ship (ship_swell.yaml); the paper's boat sees at most ~0.5 m.
+  w.significant_height_m = c->getDouble("waves.significant_height", 0.0, 5.0);
   w.peak_period_s = c->getDouble("waves.peak_period", 0.5, 20.0);
   w.peak_enhancement = c->getDouble("waves.peak_enhancement", 1.0, 7.0);
   w.direction_to_rad = c->getDouble("waves.direction_to", -frames::kPi, frames::kPi);
@@ -161,11 +165,12 @@ void readMission(StrictConfig* c, Scenario* s) {
   AutopilotParameters& a = s->autopilot;
   a.lookahead_m = c->getDouble("autopilot.lookahead", 0.5, 200.0);
   a.acceptance_radius_m = c->getDouble("autopilot.acceptance_radius", 0.1, 100.0);
-  a.heading_kp_nm_per_rad = c->getDouble("autopilot.heading_kp", 0.0, 1e4);
-  a.heading_ki_nm_per_rad_s = c->getDouble("autopilot.heading_ki", 0.0, 1e4);
-  a.heading_kd_nm_per_radps = c->getDouble("autopilot.heading_kd", 0.0, 1e4);
-  a.speed_kp_n_per_mps = c->getDouble("autopilot.speed_kp", 0.0, 1e4);
-  a.speed_ki_n_per_m = c->getDouble("autopilot.speed_ki", 0.0, 1e4);
+  // Gains scale with the hull's inertia: ship_swell.yaml's 800 t needs ~2e4 times the boat's.
+  a.heading_kp_nm_per_rad = c->getDouble("autopilot.heading_kp", 0.0, 1e9);
+  a.heading_ki_nm_per_rad_s = c->getDouble("autopilot.heading_ki", 0.0, 1e9);
+  a.heading_kd_nm_per_radps = c->getDouble("autopilot.heading_kd", 0.0, 1e9);
+  a.speed_kp_n_per_mps = c->getDouble("autopilot.speed_kp", 0.0, 1e9);
+  a.speed_ki_n_per_m = c->getDouble("autopilot.speed_ki", 0.0, 1e9);
   a.integrator_limit = c->getDouble("autopilot.integrator_limit", 0.0, 1e3);
 
   for (const std::string& name : c->childKeys("mission")) {
@@ -175,7 +180,7 @@ void readMission(StrictConfig* c, Scenario* s) {
     const std::string type = c->getString(p + ".type", {"track", "drift"});
     if (type == "track") {
       m.type = MissionSegment::Type::kTrack;
-      m.speed_mps = c->getDouble(p + ".speed", 0.05, 3.0);
+      m.speed_mps = c->getDouble(p + ".speed", 0.05, 10.0);
       const std::vector<double> xy = c->getDoubleVector(p + ".waypoints", 0, -1e5, 1e5);
       if (xy.size() % 2 != 0) c->addError(p + ".waypoints", "expected [x0, y0, x1, y1, ...] pairs");
       for (std::size_t i = 0; i + 1 < xy.size(); i += 2)
@@ -238,6 +243,7 @@ void readSensors(StrictConfig* c, Scenario* s) {
   theodolite.mount = mountOf(s->mounts, "prism");
   theodolite.noise_std_m = c->getDouble("theodolite.noise_std", 0.0, 0.1);
 
+  s->thruster_command_enabled = c->getBool("thruster_command.enabled");
   s->thruster_command_clock = readClock(c, "thruster_command", dt, true);
   s->ground_truth_clock = readClock(c, "ground_truth", dt, false);
 

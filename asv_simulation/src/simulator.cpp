@@ -31,7 +31,11 @@ Simulator::Simulator(const Scenario& scenario)
   gps_ = new GpsModel(scenario.gps, seed);
   sensors_.emplace_back(gps_);
   sensors_.emplace_back(new TheodoliteModel(scenario.theodolite, seed));
-  sensors_.emplace_back(new ThrusterCommandLogger(scenario.thruster_command_clock, seed));
+  // Every sensor draws from its own random stream, so leaving the command log out changes no
+  // other topic's bytes.
+  if (scenario.thruster_command_enabled) {
+    sensors_.emplace_back(new ThrusterCommandLogger(scenario.thruster_command_clock, seed));
+  }
   if (scenario.laser.enabled) {
     laser_.reset(new LaserModel(scenario.laser, scenario.session, seed));
     sensors_.emplace_back(new EncoderModel(scenario.encoder, scenario.laser.motor, seed));

@@ -123,6 +123,14 @@ VesselDynamics::Wrench VesselDynamics::hydrostatics(const Eigen::Vector3d& posit
         columns_base_m_[c] + Eigen::Vector3d(0.0, 0.0, 0.5 * wetted_length);
     w.moment_base += application_base.cross(force_base);
     force_map.z() += buoyancy_n;
+    if (parameters_.wave_slope_force && has_water) {
+      // -grad p over the column's volume A l: the gradient is uniform along the column, so the
+      // force acts at its middle, like the buoyancy.
+      const Eigen::Vector2d& slope = (*inputs.water)[c].slope;
+      const Eigen::Vector3d slope_force_map(-buoyancy_n * slope.x(), -buoyancy_n * slope.y(), 0.0);
+      w.moment_base += application_base.cross(rotation.transpose() * slope_force_map);
+      force_map.head<2>() += slope_force_map.head<2>();
+    }
   }
   w.force_base = rotation.transpose() * force_map;
   return w;

@@ -68,3 +68,40 @@ TEST(BagDeterminism, UnwritableOutputFailsCleanly) {
   std::ifstream absent(temporaryBag("negative"));
   EXPECT_FALSE(absent.good());
 }
+
+// thruster_command.enabled false (a vessel without a thrust log) drops /thrusters/command and
+// nothing else: every sensor has its own random stream, so the other topics keep their bytes.
+TEST(BagDeterminism, WithoutThrusterLogOnlyTheCommandTopicGoes) {
+  ros::Time::init();
+  Scenario scenario = test_support::loadShipped("windy_waves.yaml");
+  scenario.laser.enabled = false;  // the laser does not depend on the commands; keep it fast
+  const std::string with = temporaryBag("with"), without = temporaryBag("without");
+  writeMissionBag(scenario, 3.0, with);
+  scenario.thruster_command_enabled = false;
+  writeMissionBag(scenario, 3.0, without);
+  rosbag::Bag a(with, rosbag::bagmode::Read), b(without, rosbag::bagmode::Read);
+  EXPECT_GT(rosbag::View(a, rosbag::TopicQuery("/thrusters/command")).size(), 0u);
+  EXPECT_EQ(rosbag::View(b, rosbag::TopicQuery("/thrusters/command")).size(), 0u);
+  for (const char* topic : {"/imu/data", "/gps/fix", "/compass/heading", "/ground_truth/odometry",
+                            "/ground_truth/prism", "/tf_static"}) {
+    SCOPED_TRACE(topic);
+    rosbag::View va(a, rosbag::TopicQuery(topic)), vb(b, rosbag::TopicQuery(topic));
+    ASSERT_GT(va.size(), 0u);
+    ASSERT_EQ(va.size(), vb.size());
+    auto ia = va.begin();
+    auto ib = vb.begin();
+    for (; ia != va.end(); ++ia, ++ib) {
+      ASSERT_EQ(ia->getTime(), ib->getTime());
+      ASSERT_EQ(ia->size(), ib->size());
+      std::vector<std::uint8_t> bytes_a(ia->size()), bytes_b(ib->size());
+      ros::serialization::OStream sa(bytes_a.data(), bytes_a.size());
+      ros::serialization::OStream sb(bytes_b.data(), bytes_b.size());
+      ia->write(sa);
+      ib->write(sb);
+      ASSERT_EQ(bytes_a, bytes_b);
+    }
+  }
+  a.close();
+  b.close();
+  for (const std::string& path : {with, without}) std::remove(path.c_str());
+}

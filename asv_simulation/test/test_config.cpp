@@ -1,9 +1,12 @@
 // Scenario loading: every shipped file loads; unknown keys, out-of-range values, missing keys
 // and malformed values stop loading with a message naming the key.
 #include <asv_common/strict_config.h>
+#include <dirent.h>
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <iterator>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -42,18 +45,32 @@ const std::string kWindy = test_support::scenarioPath("windy_waves.yaml");
 
 }  // namespace
 
+// Every scenario file shipped in config/scenarios/; EveryScenarioFileIsListed keeps it complete.
+const char* const kShipped[] = {"windy_waves.yaml", "calm_day.yaml", "drift.yaml",
+                                "pole_drift.yaml",  "rough.yaml",    "ship_swell.yaml"};
+
 TEST(Config, EveryShippedScenarioLoads) {
-  for (const char* name : {"windy_waves.yaml", "calm_day.yaml", "drift.yaml", "pole_drift.yaml"}) {
+  for (const char* name : kShipped) {
     SCOPED_TRACE(name);
     Scenario s;
     ASSERT_NO_THROW(s = test_support::loadShipped(name));
     EXPECT_EQ(s.vessel.thrusters.size(), 2u);
     EXPECT_EQ(s.vessel.thrusters[0].name, "port");
     EXPECT_EQ(s.vessel.thrusters[1].name, "starboard");
-    EXPECT_DOUBLE_EQ(s.vessel.mass_kg, 155.0);
     EXPECT_EQ(s.mounts.size(), 5u);
     EXPECT_FALSE(s.mission.empty());
     EXPECT_EQ(s.start_epoch_unix_s, 1381399200);  // 2013-10-10T10:00:00Z
+    const std::string file(name);
+    if (file == "rough.yaml") {
+      EXPECT_DOUBLE_EQ(s.vessel.mass_kg, 155.0 * 1.15);
+    } else if (file == "ship_swell.yaml") {
+      EXPECT_DOUBLE_EQ(s.vessel.mass_kg, 800000.0);
+    } else {
+      EXPECT_DOUBLE_EQ(s.vessel.mass_kg, 155.0);
+    }
+    // Only the ship has no thrust log, and only its tender hull needs the side pressures.
+    EXPECT_EQ(s.thruster_command_enabled, file != "ship_swell.yaml");
+    EXPECT_EQ(s.vessel.wave_slope_force, file == "ship_swell.yaml");
   }
   const Scenario drift = test_support::loadShipped("drift.yaml");
   ASSERT_EQ(drift.mission.size(), 1u);
@@ -63,6 +80,69 @@ TEST(Config, EveryShippedScenarioLoads) {
   ASSERT_EQ(pole_drift.mission.size(), 1u);
   EXPECT_EQ(pole_drift.mission[0].type, MissionSegment::Type::kDrift);
   EXPECT_TRUE(pole_drift.laser.enabled);
+}
+
+TEST(Config, EveryScenarioFileIsListed) {
+  DIR* dir = ::opendir(ASV_SCENARIO_DIR);
+  ASSERT_NE(dir, nullptr) << ASV_SCENARIO_DIR;
+  std::set<std::string> files;
+  while (const dirent* entry = ::readdir(dir)) {
+    const std::string name = entry->d_name;
+    if (name.size() > 5 && name.compare(name.size() - 5, 5, ".yaml") == 0) files.insert(name);
+  }
+  ::closedir(dir);
+  const std::set<std::string> listed(std::begin(kShipped), std::end(kShipped));
+  EXPECT_EQ(files, listed) << "add a new scenario to kShipped";
+}
+
+// rough.yaml is windy_waves.yaml with rougher water, a compass bias and a heavier, more damped
+// boat than the estimators assume; nothing else may differ.
+TEST(Config, RoughIsWindyWavesWithTheStatedChanges) {
+  const Scenario windy = test_support::loadShipped("windy_waves.yaml");
+  const Scenario rough = test_support::loadShipped("rough.yaml");
+  EXPECT_DOUBLE_EQ(rough.waves.significant_height_m, 0.45);
+  EXPECT_DOUBLE_EQ(rough.waves.peak_period_s, windy.waves.peak_period_s);
+  EXPECT_DOUBLE_EQ(rough.wind.mean_speed_mps, 9.0);
+  EXPECT_NEAR(rough.compass.bias_rad, 2.0 * frames::kPi / 180.0, 1e-4);
+  EXPECT_DOUBLE_EQ(windy.compass.bias_rad, 0.0);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(rough.vessel.inertia_kgm2(i), 1.15 * windy.vessel.inertia_kgm2(i), 1e-9);
+  }
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_NEAR(rough.vessel.added_mass(i), 1.15 * windy.vessel.added_mass(i), 1e-9);
+    EXPECT_NEAR(rough.vessel.linear_damping(i), 1.3 * windy.vessel.linear_damping(i), 1e-9);
+    EXPECT_NEAR(rough.vessel.quadratic_damping(i), 1.3 * windy.vessel.quadratic_damping(i), 1e-9);
+  }
+  EXPECT_EQ(rough.laser.enabled, windy.laser.enabled);
+  EXPECT_EQ(rough.imu.clock.rate_hz, windy.imu.clock.rate_hz);
+  EXPECT_EQ(rough.vessel.hull_length_m, windy.vessel.hull_length_m);
+  EXPECT_EQ(rough.vessel.cog_from_keel_center_m, windy.vessel.cog_from_keel_center_m);
+}
+
+// ship_swell.yaml: the sensors of the other vessel in issue 17.
+TEST(Config, ShipSwellHasTheOtherVesselsSensors) {
+  const Scenario s = test_support::loadShipped("ship_swell.yaml");
+  EXPECT_GE(s.vessel.hull_length_m, 10.0);
+  EXPECT_GE(s.vessel.mass_kg, 1e4);
+  EXPECT_DOUBLE_EQ(s.imu.clock.rate_hz, 10.0);
+  EXPECT_DOUBLE_EQ(s.gps.white_horizontal_std_m, 0.05);
+  EXPECT_DOUBLE_EQ(s.gps.reported_horizontal_std_m, 0.05);
+  EXPECT_DOUBLE_EQ(s.gps.offset_horizontal_std_m, 0.0);
+  EXPECT_DOUBLE_EQ(s.gps.step_mean_interval_s, 0.0);
+  EXPECT_DOUBLE_EQ(s.gps.multipath_probability, 0.0);
+  EXPECT_DOUBLE_EQ(s.gps.dropout_mean_interval_s, 0.0);
+  EXPECT_NEAR(s.compass.noise_std_rad, 0.1 * frames::kPi / 180.0, 1e-5);
+  EXPECT_FALSE(s.thruster_command_enabled);
+  EXPECT_FALSE(s.laser.enabled);
+  EXPECT_GE(s.waves.significant_height_m, 2.5);
+}
+
+TEST(Config, ThrusterCommandEnabledIsRequiredAndBoolean) {
+  const std::string key = "  enabled: true                          # log the autopilot's commands";
+  const std::string missing = replaceOnce(readText(kWindy), key, "  # enabled removed");
+  EXPECT_NE(loadError(missing).find("thruster_command.enabled"), std::string::npos);
+  const std::string not_bool = replaceOnce(readText(kWindy), key, "  enabled: 3 #");
+  EXPECT_NE(loadError(not_bool).find("thruster_command.enabled"), std::string::npos);
 }
 
 TEST(Config, UnknownKeyStopsLoadingNamingIt) {

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "asv_simulation/frames.h"
 #include "asv_simulation/shore_scene.h"
@@ -151,4 +152,41 @@ TEST(Frames, CalmScenarioStaysNearlyLevel) {
   std::printf("calm: max |roll| %.2f deg, max |pitch| %.2f deg\n", r.max_abs_roll_deg,
               r.max_abs_pitch_deg);
   EXPECT_LT(r.max_abs_roll_deg, 2.0);
+}
+
+// ship_swell.yaml's promise (issue 17): a large hull that heaves about +-2 m in the swell, rolls
+// slowly by a few degrees, and sails its track at a few m/s (300 s: the first leg and a turn).
+TEST(Frames, ShipSwellHeavesAboutTwoMetresRollsGentlyAndMakesWay) {
+  const Scenario scenario = test_support::loadShipped("ship_swell.yaml");
+  Simulator simulator(scenario);
+  SampleSink discard;
+  const double rest_height_m = simulator.state().position_map_m.z();
+  double max_heave_m = 0.0, max_roll_deg = 0.0, roll2 = 0.0, speed_sum_mps = 0.0;
+  long n = 0, cruising = 0;
+  const long steps = std::lround(300.0 / scenario.integration_step_s);
+  for (long i = 0; i < steps; ++i) {
+    simulator.step(&discard);
+    const VesselState& s = simulator.state();
+    const double roll = test_support::rollOf(s) * 180.0 / kPi;
+    max_heave_m = std::max(max_heave_m, std::abs(s.position_map_m.z() - rest_height_m));
+    max_roll_deg = std::max(max_roll_deg, std::abs(roll));
+    roll2 += roll * roll;
+    ++n;
+    if (simulator.time() > 60.0) {
+      speed_sum_mps += s.linear_velocity_base_mps.head<2>().norm();
+      ++cruising;
+    }
+  }
+  const double roll_rms_deg = std::sqrt(roll2 / n);
+  const double speed_mps = speed_sum_mps / cruising;
+  std::printf("ship_swell: max heave %.2f m, roll rms %.2f deg (max %.2f), speed %.2f m/s\n",
+              max_heave_m, roll_rms_deg, max_roll_deg, speed_mps);
+  EXPECT_GT(max_heave_m, 1.5);
+  EXPECT_LT(max_heave_m, 3.5);
+  EXPECT_GT(roll_rms_deg, 0.5);
+  EXPECT_LT(roll_rms_deg, 4.0);
+  EXPECT_LT(max_roll_deg, 15.0);
+  EXPECT_GT(speed_mps, 2.0);
+  EXPECT_LT(speed_mps, 4.0);
+  EXPECT_LT(simulator.state().position_map_m.head<2>().norm(), 2000.0);
 }

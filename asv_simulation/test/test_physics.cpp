@@ -79,6 +79,74 @@ TEST(Physics, RollFreeDecayMatchesBoxHullNaturalPeriod) {
   EXPECT_NEAR(measured_period, natural_period, 0.10 * natural_period);
 }
 
+// ship_swell.yaml is a tender 400 t hull meant to roll with a 15-20 s period (issue 17); the
+// period comes from GM_T = KB + BM - KG of its column grid, so it is checked by free decay.
+TEST(Physics, ShipSwellRollsWithAFifteenToTwentySecondPeriod) {
+  const VesselParameters p = loadShipped("ship_swell.yaml").vessel;
+  const VesselDynamics dynamics(p);
+  VesselState state = dynamics.restingState(Eigen::Vector2d(0, 0), 0.0);
+  state.orientation_map_base = frames::quaternionFromEulerZyx(2.0 * frames::kPi / 180.0, 0.0, 0.0);
+  std::vector<double> t, roll;
+  const StepInputs calm;
+  constexpr double kStepS = 0.01;
+  for (int i = 0; i < 9000; ++i) {  // 90 s: five periods
+    t.push_back(i * kStepS);
+    roll.push_back(rollOf(state));
+    dynamics.step(calm, kStepS, &state);
+  }
+  const std::vector<double> crossings = upCrossings(t, roll);
+  ASSERT_GE(crossings.size(), 3u);
+  const double measured_period = (crossings.back() - crossings.front()) / (crossings.size() - 1);
+  // Filament columns: the waterplane's second moment of n columns across is B^3/12 (1 - 1/n^2).
+  const double draft = p.equilibriumDraft();
+  const double n = p.columns_across;
+  const double gm_t = draft / 2.0 +
+                      p.hull_beam_m * p.hull_beam_m / (12.0 * draft) * (1.0 - 1.0 / (n * n)) -
+                      p.cog_from_keel_center_m.z();
+  const double natural_period =
+      2.0 * frames::kPi *
+      std::sqrt((p.inertia_kgm2.x() + p.added_mass(3)) / (p.mass_kg * p.gravity_mps2 * gm_t));
+  std::printf("ship_swell roll period: measured %.2f s, analytic %.2f s (GM_T %.3f m)\n",
+              measured_period, natural_period, gm_t);
+  RecordProperty("measured_roll_period_s", std::to_string(measured_period));
+  EXPECT_GE(measured_period, 15.0);
+  EXPECT_LE(measured_period, 20.0);
+  EXPECT_NEAR(measured_period, natural_period, 0.05 * natural_period);
+}
+
+// Under a surface sloped by alpha across the beam, a level hull at rest feels the roll moment
+// m g BM alpha from the bottom pressures alone; the side pressures (vessel.wave_slope_force)
+// take m g (KG - KB) alpha off it, leaving m g GM alpha: a tender hull is then driven no harder
+// than its restoring allows, as a ship in long waves is.
+TEST(Physics, WaveSlopeForceTurnsTheSlopeMomentFromBmIntoGm) {
+  VesselParameters p = loadShipped("ship_swell.yaml").vessel;
+  constexpr double kSlope = 1e-4;  // [-] small: the linear regime
+  const double draft = p.equilibriumDraft();
+  const double n = p.columns_across;
+  const double bm = p.hull_beam_m * p.hull_beam_m / (12.0 * draft) * (1.0 - 1.0 / (n * n));
+  const double gm = draft / 2.0 + bm - p.cog_from_keel_center_m.z();
+  for (bool side_pressure : {false, true}) {
+    SCOPED_TRACE(side_pressure);
+    p.wave_slope_force = side_pressure;
+    const VesselDynamics dynamics(p);
+    const VesselState state = dynamics.restingState(Eigen::Vector2d(0, 0), 0.0);
+    // Water rising towards +y (port): each sample extrapolates to eta = alpha y at the columns.
+    std::vector<WaterSurfaceSample> water(dynamics.bottomColumns().size());
+    for (WaterSurfaceSample& w : water) w.slope = Eigen::Vector2d(0.0, kSlope);
+    StepInputs inputs;
+    inputs.water = &water;
+    const StateDerivative d = dynamics.derivative(state, inputs, 0.0);
+    const double roll_moment_nm =
+        d.angular_acceleration_base_radps2.x() * (p.inertia_kgm2.x() + p.added_mass(3));
+    const double expected_nm = p.mass_kg * p.gravity_mps2 * (side_pressure ? gm : bm) * kSlope;
+    EXPECT_NEAR(roll_moment_nm, expected_nm, 1e-3 * std::abs(expected_nm));
+    // The side force pushes the hull down the slope with rho g V alpha.
+    const double sway_force_n = d.linear_acceleration_base_mps2.y() * (p.mass_kg + p.added_mass(1));
+    EXPECT_NEAR(sway_force_n, side_pressure ? -p.mass_kg * p.gravity_mps2 * kSlope : 0.0,
+                1e-3 * p.mass_kg * p.gravity_mps2 * kSlope);
+  }
+}
+
 TEST(Physics, SteadySurgeSpeedBalancesLinearPlusQuadraticDamping) {
   const VesselParameters p = boat();
   const VesselDynamics dynamics(p);

@@ -37,6 +37,7 @@ vessel:
   quadratic_damping: [40.0, 400.0, 500.0, 20.0, 50.0, 100.0] # [kg/m] x3, [kg m^2] x3 (default: [40, 400, 500, 20, 50, 100])
   hydrostatic_columns_along: 8           # buoyancy columns along the bottom [-] (default: 8)
   hydrostatic_columns_across: 6          # buoyancy columns across the bottom [-] (default: 6)
+  wave_slope_force: false                # pressure gradient of a sloped surface on the hull's sides; off keeps this stiff boat's bags as they were (README) [-] (default: false)
   water_density: 1000.0                  # fresh water [kg/m^3] (default: 1000.0)
   gravity: 9.81                          # [m/s^2] (default: 9.81)
   air_density: 1.225                     # [kg/m^3] (default: 1.225)
@@ -166,6 +167,7 @@ theodolite:                              # /ground_truth/prism, map (Leica TS15 
   noise_std: 0.002                       # per axis [m] (default: 0.002, paper)
 
 thruster_command:                        # /thrusters/command, base_link
+  enabled: true                          # log the autopilot's commands; false = no /thrusters/command in the bag (the thrusters still push the boat) [-] (default: true)
   rate: 10.0                             # [Hz] (default: 10.0)
   clock_offset: 0.0                      # [s] (default: 0.0)
   stamp_jitter_std: 0.0005               # [s] (default: 0.0005)

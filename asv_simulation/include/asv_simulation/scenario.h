@@ -45,6 +45,9 @@ struct Scenario {
   GpsParameters gps;
   TheodoliteParameters theodolite;
   SensorClock thruster_command_clock;
+  // false: no /thrusters/command in the bag (a vessel without a thrust log); the thrusters
+  // still push the boat, only the logged commands are left out.
+  bool thruster_command_enabled = true;
   SensorClock ground_truth_clock;
   LaserParameters laser;      // off unless laser.enabled
   EncoderParameters encoder;  // published only with the laser

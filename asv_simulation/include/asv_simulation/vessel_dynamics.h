@@ -55,6 +55,12 @@ struct VesselParameters {
   Vector6d linear_damping = Vector6d::Zero();     // [kg/s x3, kg m^2/s x3]
   Vector6d quadratic_damping = Vector6d::Zero();  // [kg/m x3, kg m^2 x3]
   int columns_along = 8, columns_across = 6;      // hydrostatic grid on the hull bottom [-]
+  // The hydrostatic pressure rho g (eta - z) under a sloped surface also pushes on the hull's
+  // sides: -rho g V grad(eta) horizontally at each wetted column's centre. Without it the wave
+  // slope rolls the hull with m g BM alpha instead of m g GM alpha, 14 times too hard for the
+  // tender hull of ship_swell.yaml (17.6 instead of 1.6 deg RMS of roll); the stiff small boat
+  // (BM ~ GM) barely notices, and its scenarios keep it off so that their bags stay as they were.
+  bool wave_slope_force = false;
   double water_density_kgpm3 = 1000.0;
   double gravity_mps2 = 9.81;
   // Windage: drag on the above-water body, applied at the centre of effort.
