@@ -78,6 +78,12 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/replay_mission.test ARGS bag:=${_replay_bag} duration_s:=90 map_feedback:=true
     DEPENDENCIES test_replay_mission)
 
+  # tools/process_bags.sh: a folder of bags in parallel (as one by one), a broken one named, and
+  # a chain of sessions continuing one map. Run in the devel environment (rosrun).
+  add_test(NAME process_bags
+    COMMAND ${CATKIN_DEVEL_PREFIX}/env.sh bash ${CMAKE_CURRENT_SOURCE_DIR}/test/test_process_bags.sh
+            ${CMAKE_CURRENT_BINARY_DIR}/test_process_bags)
+
   # score_map's scorer on maps cast on the scene's surfaces with a known offset and known states.
   catkin_add_gtest(test_map_truth_score test/test_map_truth_score.cpp)
   target_include_directories(test_map_truth_score PRIVATE src)

@@ -21,6 +21,8 @@ packages=(
   # algorithms
   libeigen3-dev libpcl-dev libpcl-conversions-dev libpcl-ros-dev libceres-dev
   libgeographiclib-dev libproj-dev proj-bin libopencv-dev libyaml-cpp-dev
+  # many bags at once (tools/process_bags.sh)
+  parallel
   # evaluation, plots, benchmarks, lint
   python3-numpy python3-matplotlib python3-scipy python3-yaml libbenchmark-dev catkin-lint
   clang-format
