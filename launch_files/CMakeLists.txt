@@ -21,6 +21,10 @@ if(CATKIN_ENABLE_TESTING)
   foreach(filter ic mb3d mbcf)
     roslaunch_add_file_check(launch/replay_${filter}.launch bag:=/tmp/none.bag)
   endforeach()
+  # The one vessel description: asv.urdf holds the mountings the paper boat's scenarios simulate.
+  add_test(NAME vessel_description
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/check_vessel_description.py
+            ${CMAKE_CURRENT_SOURCE_DIR}/..)
   # Every dependency of every package.xml of the repository is one of its packages or a key of
   # tools/rosdep_keys.txt (checked against ros/rosdistro), so that rosdep install resolves them.
   add_test(NAME rosdep_keys
