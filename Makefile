@@ -40,7 +40,7 @@ lint: deps
 
 test: build lint
 	cmake --build $(BUILD) --target tests -- -j$(JOBS)
-	cd $(BUILD) && $(WITH_ENV) ctest --output-on-failure --timeout 1500 -j$(JOBS)
+	cd $(BUILD) && $(WITH_ENV) ctest --output-on-failure --timeout 1500
 
 # The whole suite (what .ci/run calls): every test, then the unit tests again under the sanitizers.
 check: test sanitize
