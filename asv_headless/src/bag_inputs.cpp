@@ -126,12 +126,11 @@ bool firstFix(rosbag::Bag* bag, const std::string& topic, double* latitude_deg,
   return false;
 }
 
-bool headingFromImu(const sensor_msgs::Imu& imu, const Eigen::Quaterniond& q_base_imu,
-                    const HeadingSource& source, const std::string& base_frame,
-                    asv_msgs::CompassHeading* heading) {
+bool headingFromImu(const sensor_msgs::Imu& imu, const HeadingSource& source,
+                    const std::string& base_frame, asv_msgs::CompassHeading* heading) {
   if (!hasOrientation(imu)) return false;
   const double yaw_enu =
-      asv_estimation::frames::baseYawFromSensorOrientation(orientationOf(imu), q_base_imu) +
+      asv_estimation::frames::baseYawFromSensorOrientation(orientationOf(imu), source.q_base_imu) +
       source.imu_reference_yaw_rad;
   heading->header.stamp = imu.header.stamp;
   heading->header.frame_id = base_frame;

@@ -88,10 +88,9 @@ HeadingSource decideHeadingSource(rosbag::Bag* bag, const InputOptions& inputs,
 std::string bareFrame(const std::string& frame);
 
 /// A heading measurement of base_link from an IMU message's orientation (none: false), stamped
-/// like it, in `base_frame`, the IMU mounted as q_base_imu. Variance 0: the estimator's
+/// like it, in `base_frame`, the IMU mounted as source.q_base_imu. Variance 0: the estimator's
 /// configured compass noise (the orientation's own covariance is of its reference, not ENU's).
-bool headingFromImu(const sensor_msgs::Imu& imu, const Eigen::Quaterniond& q_base_imu,
-                    const HeadingSource& source, const std::string& base_frame,
-                    asv_msgs::CompassHeading* heading);
+bool headingFromImu(const sensor_msgs::Imu& imu, const HeadingSource& source,
+                    const std::string& base_frame, asv_msgs::CompassHeading* heading);
 
 }  // namespace asv_headless

@@ -467,7 +467,7 @@ void BagSession::onImu(const sensor_msgs::Imu& msg) {
   const bool with_heading =
       heading_source_.from_imu &&
       msg.header.stamp.toSec() - last_imu_heading_t_ >= in_.imu_heading_period_s &&
-      headingFromImu(msg, heading_source_.q_base_imu, heading_source_, base_frame_, &heading);
+      headingFromImu(msg, heading_source_, base_frame_, &heading);
   if (with_heading) last_imu_heading_t_ = msg.header.stamp.toSec();
   for (Filter& f : filters_) {
     f.adapter->onImu(msg);
