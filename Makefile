@@ -40,7 +40,7 @@ lint: deps
 
 test: build lint
 	cmake --build $(BUILD) --target tests -- -j$(JOBS)
-	cd $(BUILD) && $(WITH_ENV) ctest --output-on-failure --timeout 1500
+	cd $(BUILD) && $(WITH_ENV) ctest --output-on-failure --timeout 1500 -j$(JOBS)
 
 # The whole suite (what .ci/run calls): every test, then the unit tests again under the sanitizers.
 check: test sanitize
@@ -65,12 +65,16 @@ soak: build
 # share no files or ports, so they run in parallel.
 SAN_BUILD := $(ROOT)/build_sanitize
 SAN_DEVEL := $(ROOT)/devel_sanitize
+# -O1 with line tables only: the stack traces ASan prints keep file:line, and the Eigen/PCL-heavy
+# cores compile ~3x faster than at -O2 -g (map_maintainer.cpp: 23 s vs 66 s), which was most of CI.
+SAN_OPT_FLAGS := -O1 -g1 -DNDEBUG
 sanitize: deps
 	mkdir -p $(SAN_BUILD) $(SAN_DEVEL)
 	touch $(SAN_BUILD)/CATKIN_IGNORE $(SAN_DEVEL)/CATKIN_IGNORE
 	catkin_make --source $(ROOT) --build $(SAN_BUILD) -DCATKIN_DEVEL_PREFIX=$(SAN_DEVEL) \
-	  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPYTHON_EXECUTABLE=/usr/bin/python3 \
-	  -DPython3_EXECUTABLE=/usr/bin/python3 -DASV_SANITIZE=address,undefined -j$(JOBS) asv_sanitized_tests
+	  -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=$(SAN_OPT_FLAGS)" \
+	  -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 \
+	  -DASV_SANITIZE=address,undefined -j$(JOBS) asv_sanitized_tests
 	cd $(SAN_BUILD) && set +u && source $(SAN_DEVEL)/setup.bash && \
 	  ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --output-on-failure -L sanitize -j$(JOBS)

@@ -77,6 +77,14 @@ if(CATKIN_ENABLE_TESTING)
   # ... and with the live map-fix loop closed (boat.launch map_feedback).
   add_rostest(test/replay_mission.test ARGS bag:=${_replay_bag} duration_s:=90 map_feedback:=true
     DEPENDENCIES test_replay_mission)
+  # The replay runs at twice real time against the wall clock: alone, so that a parallel ctest
+  # cannot starve it of CPU (its test name carries the bag path, hence the search).
+  get_property(_tests DIRECTORY PROPERTY TESTS)
+  foreach(_test ${_tests})
+    if(_test MATCHES "rostest_replay_mission")
+      set_tests_properties(${_test} PROPERTIES RUN_SERIAL TRUE)
+    endif()
+  endforeach()
 
   # tools/process_bags.sh: a folder of bags in parallel (as one by one), a broken one named, and
   # a chain of sessions continuing one map. Run in the devel environment (rosrun).

@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 namespace {
 
 double g_duration_s = 0.0;    // [s] of the played mission (the test's first argument)
@@ -101,7 +103,10 @@ TEST(ReplayMission, BoatLaunchFollowsTheTruthAssemblesRegistersAndSavesAMap) {
   else
     EXPECT_EQ(r.map_fixes_fused, 0u);
 
-  const std::string path = ::testing::TempDir() + "asv_replay_map.pcd";
+  // One file per run: the open and the closed-loop variants must not share it.
+  const std::string path = ::testing::TempDir() + "asv_replay_map_" +
+                           (g_map_feedback ? "closed_" : "open_") + std::to_string(::getpid()) +
+                           ".pcd";
   std::remove(path.c_str());
   asv_map_maintenance::MapFile save;
   save.request.path = path;
@@ -113,6 +118,7 @@ TEST(ReplayMission, BoatLaunchFollowsTheTruthAssemblesRegistersAndSavesAMap) {
   load.request.path = path;
   ASSERT_TRUE(ros::service::call("/map_maintenance/load_map", load));
   EXPECT_TRUE(load.response.success) << load.response.message;
+  std::remove(path.c_str());
 }
 
 }  // namespace
