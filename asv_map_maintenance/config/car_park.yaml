@@ -54,6 +54,10 @@ icp:
     min_correspondences: 50     # [-] fewer kept pairs is a rejection; default 50
 
 dynamic:                        # Pomerleau et al. ICRA 2014 (ethzasl DynamicMapper)
+  # persistence (default): a run of misses against the point's own record of hits and misses,
+  # so porous or thin surfaces are not change and a point hit again is static again;
+  # pomerleau2014: the reference rule (alpha, beta, latched at max_dynamic); default persistence
+  rule: persistence
   prior_dynamic: 0.5            # [-] P(dynamic) of a new map point; default 0.5
   max_angle_rad: 0.02           # [rad] angular search radius about the sensor origin; default 0.02
   eps_a: 0.05                   # [-] angular tolerance, distance tolerance d_max = eps_a * range; default 0.05
@@ -61,6 +65,8 @@ dynamic:                        # Pomerleau et al. ICRA 2014 (ethzasl DynamicMap
   alpha: 0.99                   # [-] P(static stays static); default 0.99
   beta: 0.99                    # [-] P(dynamic stays dynamic); default 0.99
   max_dynamic: 0.95             # [-] P(dynamic) latched once it reaches this; default 0.95
+  change_prior: 0.01            # [-] persistence: prior probability that a point has gone when a run of misses starts; default 0.01
+  porosity_prior: 0.1           # [-] persistence: the point's hit rate is Beta(1 + hits, this + misses); 1 = uniform (a point hit once may be foliage), small = solid until its own misses show it is porous (a point hit 3 times is then dynamic after 2 misses in a row, one hit once after 4); default 0.1
   sensor_range_m: 80.0          # [m] map points farther from the sensor are not updated; default 80
   origin_chunk_m: 0.2           # [m] sweep points with origins within this share one angular grid; default 0.2
   use_no_return_rays: true      # beams without return see map points through; default true

@@ -472,56 +472,122 @@ inline bool occludedByReading(const DynamicParams& p, float read_range_m, float 
 }  // namespace
 
 namespace {
-// The rule with the pair's ranges already known: read_range = |read_rel|, map_range = |map_rel|,
+
+// What one reading says of one map point, the weights of the reference rule: `observed` false
+// when the map point lies behind the reading (occluded), `on_point` (w_p2) the reading lies on
+// the map point, `seen_through` (w_d2) it lies beyond it, `weight` (w_v * w_d1) how much the pair
+// counts: the reading close in angle, the surface facing the sensor.
+struct PairEvidence {
+  bool observed = false;
+  bool confirmed = false;  // the reading within eps_d of the map point
+  float weight = 0.f;
+  float seen_through = 0.f;
+  float on_point = 0.f;
+};
+
+// The pair's ranges already known: read_range = |read_rel|, map_range = |map_rel|,
 // delta = |read_rel - map_rel| [m].
-inline float ruleWithRanges(const DynamicParams& p, float p_dynamic, float read_range,
-                            float map_range, float delta, const Eigen::Vector3f& map_rel,
-                            float angle_rad, const Eigen::Vector3f& normal, bool* updated,
-                            bool* confirmed) {
+inline PairEvidence pairEvidence(const DynamicParams& p, float read_range, float map_range,
+                                 float delta, const Eigen::Vector3f& map_rel, float angle_rad,
+                                 const Eigen::Vector3f& normal) {
+  PairEvidence e;
   const float eps_d = static_cast<float>(p.eps_d);
   const float d_max = static_cast<float>(p.eps_a) * read_range;
-  *confirmed = delta < eps_d;
+  e.confirmed = delta < eps_d;
   // Map points behind the reading were not observed (occluded): no update.
-  if (occludedByReading(p, read_range, map_range)) {
-    *updated = false;
-    return p_dynamic;
-  }
-  *updated = true;
+  if (occludedByReading(p, read_range, map_range)) return e;
+  e.observed = true;
   const float w_v =
       normal.allFinite() ? kEps + (1.f - kEps) * std::fabs(normal.dot(map_rel / map_range)) : 1.f;
   const float max_angle = static_cast<float>(p.max_angle_rad);
   const float w_d1 = kEps + (1.f - kEps) * std::max(0.f, 1.f - angle_rad / max_angle);
   const float offset = delta - eps_d;
-  float w_d2 = 1.f;  // the reading lies beyond the map point: seen through
+  e.seen_through = 1.f;
   if (delta < eps_d || map_range > read_range) {
-    w_d2 = kEps;
+    e.seen_through = kEps;
   } else if (offset < d_max) {
-    w_d2 = kEps + (1.f - kEps) * offset / d_max;
+    e.seen_through = kEps + (1.f - kEps) * offset / d_max;
   }
-  float w_p2 = kEps;  // the reading lies on the map point: confirmed
+  e.on_point = kEps;
   if (delta < eps_d) {
-    w_p2 = 1.f;
+    e.on_point = 1.f;
   } else if (offset < d_max) {
-    w_p2 = kEps + (1.f - kEps) * (1.f - offset / d_max);
+    e.on_point = kEps + (1.f - kEps) * (1.f - offset / d_max);
   }
-  const float max_dynamic = static_cast<float>(p.max_dynamic);
-  if (p_dynamic >= max_dynamic) return max_dynamic;  // latched
   // The evidence weight grows as the reading gets closer in angle (w_d1 -> 1) and as the surface
   // faces the sensor (w_v -> 1); ethzasl's first release used (1 - w_d1) here, its later
   // DynamicMapper (and the ICRA 2014 text) w_d1.
-  const float c2 = w_v * w_d1;
+  e.weight = w_v * w_d1;
+  return e;
+}
+
+// The reference rule (ICRA 2014): a Bayesian update with the transition probabilities, latched.
+inline float pomerleauUpdate(const DynamicParams& p, float p_dynamic, const PairEvidence& e) {
+  const float max_dynamic = static_cast<float>(p.max_dynamic);
+  if (p_dynamic >= max_dynamic) return max_dynamic;  // latched
+  const float c2 = e.weight;
   const float c1 = 1.f - c2;
   const float alpha = static_cast<float>(p.alpha);
   const float beta = static_cast<float>(p.beta);
   const float last_dyn = p_dynamic;
   const float last_static = 1.f - p_dynamic;
-  const float dyn = c1 * last_dyn + c2 * w_d2 * ((1.f - alpha) * last_static + beta * last_dyn);
-  const float stat = c1 * last_static + c2 * w_p2 * (alpha * last_static + (1.f - beta) * last_dyn);
+  const float dyn =
+      c1 * last_dyn + c2 * e.seen_through * ((1.f - alpha) * last_static + beta * last_dyn);
+  const float stat =
+      c1 * last_static + c2 * e.on_point * (alpha * last_static + (1.f - beta) * last_dyn);
   const float sum = dyn + stat;
   if (!(sum > 0.f)) return p_dynamic;
   return dyn / sum;
 }
+
+inline float ruleWithRanges(const DynamicParams& p, float p_dynamic, float read_range,
+                            float map_range, float delta, const Eigen::Vector3f& map_rel,
+                            float angle_rad, const Eigen::Vector3f& normal, bool* updated,
+                            bool* confirmed) {
+  const PairEvidence e = pairEvidence(p, read_range, map_range, delta, map_rel, angle_rad, normal);
+  *confirmed = e.confirmed;
+  *updated = e.observed;
+  return e.observed ? pomerleauUpdate(p, p_dynamic, e) : p_dynamic;
+}
+
 }  // namespace
+
+namespace {
+// Re-hit weight from which a point counts as seen again: one reading a quarter-weight, which is
+// about what moves the reference rule's P(dynamic) from the prior 0.5 past the static 0.4.
+constexpr float kConfirmingHitWeight = 0.25f;
+}  // namespace
+
+void addPersistenceObservation(float hit_weight, float miss_weight, PointEvidence* e) {
+  e->miss_run += miss_weight;
+  // Present again: the misses so far were the surface's own porosity (foliage, a thin pole, a
+  // grazing ray, a pose error), not its disappearance. A full-weight hit ends the run, a weak
+  // one (grazing, off the ray) only its share: a glancing return must not undo clear misses.
+  const float ended = hit_weight * e->miss_run;
+  e->misses += ended;
+  e->miss_run -= ended;
+  e->hits += hit_weight;
+  e->session_hits = std::max(e->session_hits, 0.f) + hit_weight;
+}
+
+double persistenceDynamicProbability(const DynamicParams& p, const MapParams& map,
+                                     const PointEvidence& e) {
+  // Probability of the run of misses if the point is still there: E[(1 - h)^n] for its hit rate
+  // h ~ Beta(hits + 1, misses + porosity_prior) = B(a, b + n) / B(a, b).
+  const double a = e.hits + 1.0, b = e.misses + p.porosity_prior, n = e.miss_run;
+  const double log_present =
+      std::lgamma(b + n) + std::lgamma(a + b) - std::lgamma(b) - std::lgamma(a + b + n);
+  // If it has gone, every ray sees through it: probability 1.
+  const double pi = p.change_prior;
+  const double p_gone = pi / (pi + (1.0 - pi) * std::exp(log_present));
+  // Static needs the point seen again, and in this session once the session has observed it (a
+  // point hit in October but only glanced at in April is not known to be there in April): until
+  // then it is unknown (the prior) unless its misses alone already say it has gone.
+  const bool confirmed = e.session_hits < 0.f ? e.hits >= 1.f + kConfirmingHitWeight
+                                              : e.session_hits >= kConfirmingHitWeight;
+  if (!confirmed && p_gone < map.dynamic_probability_threshold) return p.prior_dynamic;
+  return p_gone;
+}
 
 float updatedDynamicProbability(const DynamicParams& p, float p_dynamic,
                                 const Eigen::Vector3f& read_rel, const Eigen::Vector3f& map_rel,
@@ -773,6 +839,7 @@ DynamicUpdateStats DynamicProbabilityUpdater::updateImpl(const Sweep& sweep, Poi
   auto& p_dyn = map->pDynamicMutable();
   auto& observations = map->observationsMutable();
   auto& last_seen = map->lastSeenMutable();
+  auto& evidence = map->evidenceMutable();
   const auto& normals = map->normals();
   const bool has_times = !sweep.time_offsets_s.empty();
   for (std::int32_t m = touched_first; m <= touched_last; ++m) {
@@ -790,18 +857,22 @@ DynamicUpdateStats DynamicProbabilityUpdater::updateImpl(const Sweep& sweep, Poi
       continue;
     }
     const float angle = std::acos(std::min(1.f, best_cos_[m]));
-    bool updated = false;
-    bool confirmed = false;
-    const float before = p_dyn[m];
-    p_dyn[m] = ruleWithRanges(p_, before, read_range, map_range, (read_rel - map_rel).norm(),
-                              map_rel, angle, normals[m], &updated, &confirmed);
-    if (!updated) {
+    const PairEvidence e = pairEvidence(p_, read_range, map_range, (read_rel - map_rel).norm(),
+                                        map_rel, angle, normals[m]);
+    if (!e.observed) {
       ++stats.occluded;
       continue;
     }
     ++stats.updated;
-    if (before >= static_cast<float>(p_.max_dynamic)) ++stats.latched;
-    if (confirmed) {
+    PointEvidence& record = evidence[m];
+    addPersistenceObservation(e.weight * e.on_point, e.weight * e.seen_through, &record);
+    if (p_.rule == DynamicRule::kPomerleau2014) {
+      if (p_dyn[m] >= static_cast<float>(p_.max_dynamic)) ++stats.latched;
+      p_dyn[m] = pomerleauUpdate(p_, p_dyn[m], e);
+    } else {
+      p_dyn[m] = static_cast<float>(persistenceDynamicProbability(p_, map->params(), record));
+    }
+    if (e.confirmed) {
       ++stats.confirmed;
       ++observations[m];
       last_seen[m] = sweep.stamp_s + (has_times ? sweep.time_offsets_s[j] : 0.f);

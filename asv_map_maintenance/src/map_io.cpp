@@ -22,10 +22,16 @@ namespace asv_map_maintenance {
 
 namespace {
 
-constexpr int kFormatVersion = 1;
-const char* const kFields =
+// Format 2 adds the persistence rule's record (PointEvidence); format 1 files still load, each
+// point's record rebuilt from its confirmations (observations hits, no misses).
+constexpr int kFormatVersion = 2;
+const char* const kFieldsV1 =
     "x y z normal_x normal_y normal_z p_dynamic observations first_seen last_seen";
-constexpr std::size_t kRowBytes = 7 * 4 + 4 + 2 * 8;
+const char* const kFields =
+    "x y z normal_x normal_y normal_z p_dynamic observations first_seen last_seen hits misses "
+    "miss_run";
+constexpr std::size_t kRowBytesV1 = 7 * 4 + 4 + 2 * 8;
+constexpr std::size_t kRowBytes = kRowBytesV1 + 3 * 4;
 const char* const kChecksumKey = "# checksum_fnv1a64 ";
 
 std::string hex64(std::uint64_t v) {
@@ -78,8 +84,9 @@ void saveMap(const PointMap& map, const std::string& path, const std::vector<std
        << "# datum_altitude_m " << md.datum_altitude_m << "\n"
        << "# sessions_seen " << md.sessions_seen << "\n";
   std::ostringstream header;
-  header << "VERSION 0.7\nFIELDS " << kFields << "\nSIZE 4 4 4 4 4 4 4 4 8 8\n"
-         << "TYPE F F F F F F F U F F\nCOUNT 1 1 1 1 1 1 1 1 1 1\nWIDTH " << n << "\nHEIGHT 1\n"
+  header << "VERSION 0.7\nFIELDS " << kFields << "\nSIZE 4 4 4 4 4 4 4 4 8 8 4 4 4\n"
+         << "TYPE F F F F F F F U F F F F F\nCOUNT 1 1 1 1 1 1 1 1 1 1 1 1 1\nWIDTH " << n
+         << "\nHEIGHT 1\n"
          << "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << n << "\nDATA binary\n";
   std::string body = header.str();
   body.reserve(body.size() + n * kRowBytes);
@@ -92,6 +99,10 @@ void saveMap(const PointMap& map, const std::string& path, const std::vector<std
     put(&body, map.observations()[i]);
     put(&body, map.firstSeen()[i]);
     put(&body, map.lastSeen()[i]);
+    const PointEvidence& e = map.evidence()[i];
+    put(&body, e.hits);
+    put(&body, e.misses);
+    put(&body, e.miss_run);
   }
   const std::string meta_text = meta.str();
   std::uint64_t h = fnv1a64(meta_text.data(), meta_text.size());
@@ -113,7 +124,8 @@ std::unique_ptr<PointMap> loadMap(const std::string& path, const MapParams& map_
   MapMetadata md;
   int format = -1;
   std::size_t points = 0;
-  bool have_points = false, have_fields = false, have_data = false;
+  bool have_points = false, have_data = false;
+  std::string fields_line;
   while (pos < data.size()) {
     const std::size_t eol = data.find('\n', pos);
     if (eol == std::string::npos) throw MapIoError(where + "truncated header");
@@ -145,8 +157,7 @@ std::unique_ptr<PointMap> loadMap(const std::string& path, const MapParams& map_
       continue;
     }
     if (key == "FIELDS") {
-      have_fields = line == std::string("FIELDS ") + kFields;
-      if (!have_fields) throw MapIoError(where + "unexpected fields '" + line + "'");
+      fields_line = line;
     } else if (key == "POINTS") {
       long long v = -1;
       ls >> v;
@@ -165,10 +176,15 @@ std::unique_ptr<PointMap> loadMap(const std::string& path, const MapParams& map_
     throw MapIoError(where + "truncated header: " + std::to_string(data.size()) +
                      " bytes without a 'DATA binary' line (cut short, or not a map file)");
   }
-  if (format != kFormatVersion) {
-    throw MapIoError(where + "not an asv_map_maintenance map of format " +
+  if (format != kFormatVersion && format != 1) {
+    throw MapIoError(where + "not an asv_map_maintenance map of format 1 or " +
                      std::to_string(kFormatVersion) + " (found " + std::to_string(format) + ")");
   }
+  const bool with_evidence = format == kFormatVersion;
+  const std::size_t row_bytes = with_evidence ? kRowBytes : kRowBytesV1;
+  const bool have_fields = !fields_line.empty();
+  if (have_fields && fields_line != std::string("FIELDS ") + (with_evidence ? kFields : kFieldsV1))
+    throw MapIoError(where + "unexpected fields '" + fields_line + "'");
   if (checksum_begin == std::string::npos) throw MapIoError(where + "no checksum line");
   if (!have_fields || !have_points) {
     throw MapIoError(where + "incomplete PCD header (no " + (have_fields ? "POINTS" : "FIELDS") +
@@ -177,11 +193,11 @@ std::unique_ptr<PointMap> loadMap(const std::string& path, const MapParams& map_
   const std::size_t found_bytes = data.size() - pos;
   // Compare before multiplying: a POINTS count near 2^64 / 48 would wrap the product (found by
   // fuzz/fuzz_map_io) and let the rows be read past the end of the data.
-  if (points > found_bytes / kRowBytes + 1) {
+  if (points > found_bytes / row_bytes + 1) {
     throw MapIoError(where + "truncated: " + std::to_string(points) + " points announced, " +
                      std::to_string(found_bytes) + " bytes of data found");
   }
-  const std::size_t expected_bytes = points * kRowBytes;
+  const std::size_t expected_bytes = points * row_bytes;
   if (found_bytes < expected_bytes) {
     throw MapIoError(where + "truncated: " + std::to_string(points) + " points need " +
                      std::to_string(expected_bytes) + " bytes of data, found " +
@@ -219,7 +235,7 @@ std::unique_ptr<PointMap> loadMap(const std::string& path, const MapParams& map_
   map->metadata() = md;
   map->reserve(points);
   const char* row = data.data() + pos;
-  for (std::size_t k = 0; k < points; ++k, row += kRowBytes) {
+  for (std::size_t k = 0; k < points; ++k, row += row_bytes) {
     const Eigen::Vector3f p(get<float>(row), get<float>(row + 4), get<float>(row + 8));
     const Eigen::Vector3f n(get<float>(row + 12), get<float>(row + 16), get<float>(row + 20));
     const float p_dyn = get<float>(row + 24);
@@ -228,8 +244,19 @@ std::unique_ptr<PointMap> loadMap(const std::string& path, const MapParams& map_
                        " has a non-finite position or a "
                        "probability outside [0, 1]");
     }
-    map->appendRaw(p, n, p_dyn, get<std::uint32_t>(row + 28), get<double>(row + 32),
-                   get<double>(row + 40));
+    const std::uint32_t observations = get<std::uint32_t>(row + 28);
+    PointEvidence e;
+    if (with_evidence) {
+      e = PointEvidence{get<float>(row + 48), get<float>(row + 52), get<float>(row + 56)};
+      if (!(e.hits >= 0.f && e.misses >= 0.f && e.miss_run >= 0.f) ||
+          !std::isfinite(e.hits + e.misses + e.miss_run)) {
+        throw MapIoError(where + "point " + std::to_string(k) +
+                         " has a negative or non-finite hit/miss record");
+      }
+    } else {
+      e.hits = static_cast<float>(std::max<std::uint32_t>(1u, observations));
+    }
+    map->appendRaw(p, n, p_dyn, observations, get<double>(row + 32), get<double>(row + 40), e);
   }
   map->rebuildIndex();
   return map;

@@ -269,6 +269,7 @@ SweepOutcome MapMaintainer::processSweepOnline(Sweep sweep, const Eigen::Isometr
 
   if (mode_ == Mode::kMapping && !session_counted_) {
     ++map_->metadata().sessions_seen;
+    map_->beginSession();
     session_counted_ = true;
   }
   // A map too small to register against (a first sweep that saw little shore) is built up at the

@@ -59,6 +59,8 @@ MapMaintenanceParams readParams(asv_common::StrictConfig* c, const std::string& 
       "point_to_plane_translation";
 
   auto& d = p.dynamic;
+  const std::string rule = c->getString(k("dynamic.rule"), {"persistence", "pomerleau2014"});
+  d.rule = rule == "pomerleau2014" ? DynamicRule::kPomerleau2014 : DynamicRule::kPersistence;
   d.prior_dynamic = c->getDouble(k("dynamic.prior_dynamic"), 0.001, 0.999);
   d.max_angle_rad = c->getDouble(k("dynamic.max_angle_rad"), 1e-5, 0.5);
   d.eps_a = c->getDouble(k("dynamic.eps_a"), 0.0, 1.0);
@@ -66,6 +68,8 @@ MapMaintenanceParams readParams(asv_common::StrictConfig* c, const std::string& 
   d.alpha = c->getDouble(k("dynamic.alpha"), 0.5, 1.0);
   d.beta = c->getDouble(k("dynamic.beta"), 0.5, 1.0);
   d.max_dynamic = c->getDouble(k("dynamic.max_dynamic"), 0.5, 1.0);
+  d.change_prior = c->getDouble(k("dynamic.change_prior"), 1e-9, 0.5);
+  d.porosity_prior = c->getDouble(k("dynamic.porosity_prior"), 1e-3, 10.0);
   d.sensor_range_m = c->getDouble(k("dynamic.sensor_range_m"), 0.1, 10000.0);
   d.origin_chunk_m = c->getDouble(k("dynamic.origin_chunk_m"), 0.001, 100.0);
   d.use_no_return_rays = c->getBool(k("dynamic.use_no_return_rays"));

@@ -25,6 +25,7 @@ void PointMap::clear() {
   observations_.clear();
   first_seen_s_.clear();
   last_seen_s_.clear();
+  evidence_.clear();
   tree_.clear();
   indexed_count_ = 0;
   pending_voxels_.clear();
@@ -38,17 +39,23 @@ void PointMap::reserve(std::size_t points) {
   observations_.reserve(points);
   first_seen_s_.reserve(points);
   last_seen_s_.reserve(points);
+  evidence_.reserve(points);
 }
 
 void PointMap::appendRaw(const Eigen::Vector3f& position, const Eigen::Vector3f& normal,
                          float p_dynamic, std::uint32_t observations, double first_seen_s,
-                         double last_seen_s) {
+                         double last_seen_s, const PointEvidence& evidence) {
   positions_.push_back(position);
   normals_.push_back(normal);
   p_dynamic_.push_back(p_dynamic);
   observations_.push_back(observations);
   first_seen_s_.push_back(first_seen_s);
   last_seen_s_.push_back(last_seen_s);
+  evidence_.push_back(evidence);
+}
+
+void PointMap::beginSession() {
+  for (PointEvidence& e : evidence_) e.session_hits = -1.f;
 }
 
 AddPointsResult PointMap::addPoints(const std::vector<Eigen::Vector3f>& points, double stamp_s,
@@ -191,7 +198,7 @@ std::size_t PointMap::memoryBytes() const {
          normals_.capacity() * sizeof(Eigen::Vector3f) + p_dynamic_.capacity() * sizeof(float) +
          observations_.capacity() * sizeof(std::uint32_t) +
          first_seen_s_.capacity() * sizeof(double) + last_seen_s_.capacity() * sizeof(double) +
-         tree_.memoryBytes();
+         evidence_.capacity() * sizeof(PointEvidence) + tree_.memoryBytes();
 }
 
 }  // namespace asv_map_maintenance

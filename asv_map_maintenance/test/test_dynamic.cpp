@@ -1,5 +1,6 @@
-// Dynamic probability: the ICRA 2014 rule on hand-computed pairs, and whole scenes with known truth
-// (static structure seen repeatedly, a boat that left between sessions, occluded points).
+// Dynamic probability: the ICRA 2014 rule on hand-computed pairs, the persistence rule on
+// hand-computed records, and whole scenes with known truth (static structure seen repeatedly, a
+// boat that left between sessions, occluded points).
 #include "asv_map_maintenance/dynamic_probability.h"
 #include "test_scenes.h"
 
@@ -72,6 +73,119 @@ TEST(DynamicRule, OccludedPointIsNotUpdatedAndGrazingViewWeighsLittle) {
                                                static_cast<float>(p.max_angle_rad),
                                                {-1.f, 0.f, 0.f}, &updated, &confirmed);
   EXPECT_NEAR(edge, 0.5f, 1e-3f);
+}
+
+// The persistence rule on hand-computed records (defaults: change_prior 0.01, porosity_prior 0.1;
+// P(gone) = pi / (pi + (1 - pi) L), L = prod_k (b + k) / (a + b + k), a = hits + 1,
+// b = misses + porosity_prior).
+namespace {
+double goneProbability(double hits, double misses, int run) {
+  double l = 1.0;
+  for (int k = 0; k < run; ++k) l *= (misses + 0.1 + k) / (hits + 1.0 + misses + 0.1 + k);
+  return 0.01 / (0.01 + 0.99 * l);
+}
+}  // namespace
+
+TEST(PersistenceRule, ASolidPointIsDynamicAfterTwoMissesAndStaticAgainWhenHit) {
+  const MapMaintenanceParams p;
+  PointEvidence e{10.f, 0.f, 0.f, 9.f};  // hit 9 times since the sweep that created it
+  EXPECT_NEAR(persistenceDynamicProbability(p.dynamic, p.map, e), 0.01, 1e-9);  // static
+  addPersistenceObservation(0.f, 1.f, &e);
+  const double one = persistenceDynamicProbability(p.dynamic, p.map, e);
+  EXPECT_NEAR(one, goneProbability(10, 0, 1), 1e-6);
+  EXPECT_GT(one, 0.4);  // unknown: one miss of a solid point is not yet change
+  EXPECT_LT(one, 0.6);
+  addPersistenceObservation(0.f, 1.f, &e);
+  const double two = persistenceDynamicProbability(p.dynamic, p.map, e);
+  EXPECT_NEAR(two, goneProbability(10, 0, 2), 1e-6);
+  EXPECT_GT(two, 0.9);  // dynamic
+  // Hit again: the misses become the surface's own, the point is static, nothing latched.
+  addPersistenceObservation(1.f, 0.f, &e);
+  EXPECT_FLOAT_EQ(e.misses, 2.f);
+  EXPECT_FLOAT_EQ(e.miss_run, 0.f);
+  EXPECT_FLOAT_EQ(e.hits, 11.f);
+  EXPECT_NEAR(persistenceDynamicProbability(p.dynamic, p.map, e), 0.01, 1e-9);
+}
+
+TEST(PersistenceRule, APointNoSweepHitAgainIsUnknownUntilItsMissesSayItHasGone) {
+  const MapMaintenanceParams p;
+  PointEvidence e;  // created: one hit
+  EXPECT_EQ(persistenceDynamicProbability(p.dynamic, p.map, e), p.dynamic.prior_dynamic);
+  for (int run = 1; run <= 3; ++run) {
+    addPersistenceObservation(0.f, 1.f, &e);
+    EXPECT_LT(goneProbability(1, 0, run), 0.6);
+    EXPECT_EQ(persistenceDynamicProbability(p.dynamic, p.map, e), p.dynamic.prior_dynamic) << run;
+  }
+  addPersistenceObservation(0.f, 1.f, &e);  // the fourth miss in a row
+  EXPECT_NEAR(persistenceDynamicProbability(p.dynamic, p.map, e), goneProbability(1, 0, 4), 1e-6);
+  EXPECT_GE(persistenceDynamicProbability(p.dynamic, p.map, e), 0.6);
+  // A weak hit ends only its share of the run; below a quarter weight a point is not yet seen
+  // again (static).
+  PointEvidence glanced{1.f, 0.f, 2.f};
+  addPersistenceObservation(0.1f, 0.f, &glanced);
+  EXPECT_FLOAT_EQ(glanced.miss_run, 1.8f);
+  EXPECT_FLOAT_EQ(glanced.misses, 0.2f);
+  PointEvidence weak;
+  addPersistenceObservation(0.2f, 0.f, &weak);
+  EXPECT_EQ(persistenceDynamicProbability(p.dynamic, p.map, weak), p.dynamic.prior_dynamic);
+  addPersistenceObservation(0.2f, 0.f, &weak);
+  EXPECT_LT(persistenceDynamicProbability(p.dynamic, p.map, weak), 0.4);
+}
+
+// A point known from an earlier session is static until this session observes it; then it must be
+// hit in this session too: glanced at only, it is unknown, not "still there".
+TEST(PersistenceRule, StaticAcrossSessionsNeedsAHitInTheSessionThatObservesIt) {
+  const MapMaintenanceParams p;
+  PointEvidence e{10.f, 0.f, 0.f, -1.f};  // an earlier session's point, not yet observed
+  EXPECT_NEAR(persistenceDynamicProbability(p.dynamic, p.map, e), 0.01, 1e-9);
+  addPersistenceObservation(0.1f, 0.05f, &e);  // a glancing look
+  EXPECT_EQ(persistenceDynamicProbability(p.dynamic, p.map, e), p.dynamic.prior_dynamic);
+  addPersistenceObservation(0.5f, 0.f, &e);  // hit in this session
+  EXPECT_LT(persistenceDynamicProbability(p.dynamic, p.map, e), 0.4);
+  PointMap map(p.map, p.map_filters);
+  map.appendRaw(Eigen::Vector3f::Zero(), Eigen::Vector3f::UnitZ(), 0.01f, 10, 0.0, 0.0,
+                PointEvidence{10.f, 0.f, 0.f, 3.f});
+  map.beginSession();
+  EXPECT_EQ(map.evidence()[0].session_hits, -1.f);
+}
+
+// Foliage hit by one ray in six (the simulator's bare willow): under the reference rule the first
+// ray through latches it dynamic; under the persistence rule it reads dynamic in 4.4 % of its
+// observations (a run of misses long for its record; seed 7).
+TEST(PersistenceRule, APorousSurfaceIsNotChangeAndASurfaceThatWentIs) {
+  const MapMaintenanceParams p;
+  std::mt19937 rng(7);
+  std::bernoulli_distribution hit(0.15);
+  std::size_t porous_dynamic = 0, observations = 0;
+  for (int point = 0; point < 200; ++point) {
+    PointEvidence e;
+    float reference = 0.5f;
+    bool updated = false, confirmed = false;
+    for (int k = 0; k < 60; ++k) {
+      const bool h = hit(rng);
+      addPersistenceObservation(h ? 1.f : 0.f, h ? 0.f : 1.f, &e);
+      reference = updatedDynamicProbability(
+          p.dynamic, reference,
+          h ? Eigen::Vector3f(10.f, 0.f, 0.f) : Eigen::Vector3f(20.f, 0.f, 0.f), {10.f, 0.f, 0.f},
+          0.f, {-1.f, 0.f, 0.f}, &updated, &confirmed);
+      if (k < 20) continue;  // its porosity shows after a few hits
+      ++observations;
+      porous_dynamic += persistenceDynamicProbability(p.dynamic, p.map, e) >= 0.6 ? 1 : 0;
+    }
+    EXPECT_FLOAT_EQ(reference, static_cast<float>(p.dynamic.max_dynamic));
+  }
+  std::printf("[porous] dynamic in %zu of %zu observations\n", porous_dynamic, observations);
+  EXPECT_LT(porous_dynamic, observations / 12);
+  // Its record (hit 9 times of 60), then the surface is gone for good: dynamic within 45 misses
+  // (36: the price of knowing it porous).
+  PointEvidence e{9.f, 51.f, 0.f};
+  int misses = 0;
+  while (persistenceDynamicProbability(p.dynamic, p.map, e) < 0.6 && misses < 100) {
+    addPersistenceObservation(0.f, 1.f, &e);
+    ++misses;
+  }
+  std::printf("[porous] gone: dynamic after %d misses\n", misses);
+  EXPECT_LE(misses, 45);
 }
 
 TEST(DynamicScene, StaticSceneSeenRepeatedlyEndsStatic) {
@@ -154,7 +268,8 @@ TEST(DynamicScene, BoatThatLeftEndsDynamicOccludedPointsUntouched) {
   for (std::size_t i = 0; i < map.size(); ++i) {
     if (hidden(map.positions()[i])) hidden_before.push_back(map.pDynamic()[i]);
   }
-  for (int k = 0; k < 5; ++k) {
+  // Eight sweeps: the persistence rule wants about four misses of a point seen once.
+  for (int k = 0; k < 8; ++k) {
     pattern.seed = 200 + k;
     const Eigen::Vector3f o = origin + Eigen::Vector3f(0.f, 0.2f * k, 0.f);
     updater.update(

@@ -113,6 +113,8 @@ DynamicUpdateStats referenceUpdate(const DynamicParams& p, const Sweep& s, Point
 
 TEST(DynamicNearest, IndexedSearchMatchesBruteForceRule) {
   MapMaintenanceParams p;
+  // The search is the same under either rule; the brute force applies the reference one.
+  p.dynamic.rule = DynamicRule::kPomerleau2014;
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> uni(-1.f, 1.f);
   asv_test::Scene scene = asv_test::harbourScene();

@@ -31,7 +31,8 @@ PointMap randomMap(std::size_t n, const MapMaintenanceParams& p) {
   for (std::size_t i = 0; i < n; ++i) {
     map.appendRaw({u(rng), u(rng), u(rng)}, Eigen::Vector3f(u(rng), u(rng), u(rng)).normalized(),
                   prob(rng), static_cast<std::uint32_t>(i * 7), 1e9 + 0.123456789 * i,
-                  2e9 + 0.987654321 * i);
+                  2e9 + 0.987654321 * i,
+                  PointEvidence{1.f + 9.f * prob(rng), 5.f * prob(rng), 3.f * prob(rng), 0.f});
   }
   map.metadata().frame_id = "map";
   map.metadata().datum_latitude_deg = 47.32023;
@@ -64,6 +65,11 @@ TEST(MapIo, RoundTripIsExact) {
   EXPECT_EQ(loaded->observations(), map.observations());
   EXPECT_EQ(loaded->firstSeen(), map.firstSeen());
   EXPECT_EQ(loaded->lastSeen(), map.lastSeen());
+  for (std::size_t i = 0; i < map.size(); ++i) {
+    ASSERT_EQ(loaded->evidence()[i].hits, map.evidence()[i].hits) << i;
+    ASSERT_EQ(loaded->evidence()[i].misses, map.evidence()[i].misses) << i;
+    ASSERT_EQ(loaded->evidence()[i].miss_run, map.evidence()[i].miss_run) << i;
+  }
   EXPECT_EQ(loaded->metadata().sessions_seen, 3u);
   EXPECT_EQ(loaded->metadata().datum_longitude_deg, 8.553017);
   EXPECT_EQ(loaded->indexedCount(), loaded->size());  // search structure ready
@@ -71,6 +77,40 @@ TEST(MapIo, RoundTripIsExact) {
   const std::string text = readAll(path);
   EXPECT_NE(text.find("\nFIELDS x y z normal_x"), std::string::npos);
   EXPECT_NE(text.find("\nDATA binary\n"), std::string::npos);
+  std::remove(path.c_str());
+}
+
+// A map written before the persistence rule (format 1, no hit/miss record) still loads: each
+// point's confirmations become its hits, with no misses.
+TEST(MapIo, FormatOneMapsLoadWithTheirConfirmationsAsHits) {
+  const std::string meta = "# asv_map_format 1\n# frame_id map\n# sessions_seen 2\n";
+  std::string body =
+      "VERSION 0.7\nFIELDS x y z normal_x normal_y normal_z p_dynamic observations first_seen "
+      "last_seen\nSIZE 4 4 4 4 4 4 4 4 8 8\nTYPE F F F F F F F U F F\nCOUNT 1 1 1 1 1 1 1 1 1 "
+      "1\nWIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA binary\n";
+  const auto put = [&body](const auto& v) {
+    body.append(reinterpret_cast<const char*>(&v), sizeof(v));
+  };
+  for (const std::uint32_t observations : {0u, 6u}) {
+    for (const float c : {1.f, 2.f, 3.f, 0.f, 0.f, 1.f, 0.2f}) put(c);
+    put(observations);
+    put(10.0);
+    put(20.0);
+  }
+  char checksum[17];
+  std::snprintf(checksum, sizeof(checksum), "%016llx",
+                static_cast<unsigned long long>(
+                    fnv1a64(body.data(), body.size(), fnv1a64(meta.data(), meta.size()))));
+  const std::string path = tempPath("format1.pcd");
+  writeFileAtomically(path, meta + "# checksum_fnv1a64 " + checksum + "\n" + body);
+  MapMaintenanceParams p;
+  const auto loaded = loadMap(path, p.map, p.map_filters, nullptr);
+  ASSERT_EQ(loaded->size(), 2u);
+  EXPECT_EQ(loaded->pDynamic()[1], 0.2f);
+  EXPECT_EQ(loaded->evidence()[0].hits, 1.f);  // at least the sweep that created it
+  EXPECT_EQ(loaded->evidence()[1].hits, 6.f);
+  EXPECT_EQ(loaded->evidence()[1].misses, 0.f);
+  EXPECT_EQ(loaded->evidence()[1].miss_run, 0.f);
   std::remove(path.c_str());
 }
 

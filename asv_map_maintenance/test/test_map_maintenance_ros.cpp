@@ -241,13 +241,18 @@ TEST(MapMaintenanceNode, CorrectsPriorAndServesTheMap) {
   odoms.clear();
   sweep_pub.publish(toCloud(before, stamp + ros::Duration(10.0)));
   ASSERT_TRUE(waitFor([&] { return odoms.size() == 1; }, 10.0));
-  rays_pub.publish(
-      toCloud(after.no_return_ends, after.no_return_origins, stamp + ros::Duration(12.0)));
-  sweep_pub.publish(toCloud(after, stamp + ros::Duration(12.0)));
-  ASSERT_TRUE(waitFor([&] { return odoms.size() == 2; }, 10.0));
-  ASSERT_TRUE(waitFor(
-      [&] { return last_map != nullptr && last_map->header.stamp == stamp + ros::Duration(12.0); },
-      5.0));
+  // The persistence rule (dynamic.rule) calls a point seen once gone after about four clear
+  // misses: eight sweeps of open water where the boat was.
+  constexpr int kAfterSweeps = 8;
+  ros::Time last_stamp;
+  for (int k = 0; k < kAfterSweeps; ++k) {
+    last_stamp = stamp + ros::Duration(12.0 + 2.0 * k);
+    rays_pub.publish(toCloud(after.no_return_ends, after.no_return_origins, last_stamp));
+    sweep_pub.publish(toCloud(after, last_stamp));
+    ASSERT_TRUE(waitFor([&] { return odoms.size() == 2u + k; }, 10.0)) << k;
+  }
+  ASSERT_TRUE(
+      waitFor([&] { return last_map != nullptr && last_map->header.stamp == last_stamp; }, 5.0));
   std::size_t boat_points = 0, seen_through = 0;
   int p_offset = -1;
   for (const auto& f : last_map->fields)
@@ -263,7 +268,7 @@ TEST(MapMaintenanceNode, CorrectsPriorAndServesTheMap) {
           (q.array() <= boat.max.array() + 0.05f).all()))
       continue;
     ++boat_points;
-    seen_through += p_dynamic > 0.5f ? 1 : 0;  // one seen-through update lifts it above the prior
+    seen_through += p_dynamic > 0.5f ? 1 : 0;  // seen through: above the prior
   }
   std::printf("[node] boat points %zu, %zu seen through by the rays without return\n", boat_points,
               seen_through);

@@ -7,7 +7,8 @@
 // the map point by more than eps_d, ramping up over d_max = eps_a * range) and the "confirmed"
 // weight w_p2 drive a Bayesian update of P(dynamic) / P(static) with the transition probabilities
 // alpha (static stays static) and beta (dynamic stays dynamic), latched at max_dynamic, then
-// normalised. Map points behind the reading (occluded) are not updated.
+// normalised. Map points behind the reading (occluded) are not updated. That rule is kept as
+// dynamic.rule: pomerleau2014; the default, persistence, uses the same weights differently (below).
 //
 // Unlike the reference, which sees the whole sweep from one sensor pose, each reading point uses
 // its own sensor origin: the boat moves during a 2 s sweep. Points whose origins lie within
@@ -69,7 +70,24 @@ class DynamicProbabilityUpdater {
   std::vector<Eigen::Vector3f> ray_dirs_;   // per reading point: unit ray from its own origin
 };
 
-/// One application of the rule to a single pair, exposed for tests. `read_rel` and `map_rel` are
+/// The persistence rule (dynamic.rule: persistence, the default). The reference latches a point
+/// dynamic on the first ray that sees through it, so a porous surface (foliage), a thin pole or a
+/// wall seen from a slightly wrong pose ends dynamic although nothing changed. Here each
+/// observation adds a miss of weight w_v * w_d1 * w_d2 to the run of misses and a hit of weight
+/// h = w_v * w_d1 * w_p2, which ends that share h of the run (a full hit ends it). P(dynamic) is
+/// the posterior that the point has gone given that run: gone, every ray misses it; present, a run
+/// of n misses has probability E[(1 - h)^n] under the point's own hit rate h ~ Beta(hits + 1,
+/// misses + 1). A solid surface hit ten times is dynamic after three misses in a row, a bare willow
+/// hit one time in six only after some 25. Nothing is latched: a point hit again is static again. A
+/// point no later sweep has hit stays at the prior (unknown) until its misses alone make it
+/// dynamic.
+void addPersistenceObservation(float hit_weight, float miss_weight, PointEvidence* evidence);
+/// P(dynamic) of a point from its record (change_prior: the prior that it has gone).
+double persistenceDynamicProbability(const DynamicParams& p, const MapParams& map,
+                                     const PointEvidence& evidence);
+
+/// One application of the reference rule (dynamic.rule: pomerleau2014) to a single pair, exposed
+/// for tests. `read_rel` and `map_rel` are
 /// the reading and map points relative to the reading's sensor origin [m], `angle_rad` their
 /// angular distance, `normal` the map normal (NaN: viewing-angle weight 1). Returns the new
 /// P(dynamic), or `p_dynamic` unchanged when the map point lies behind the reading.

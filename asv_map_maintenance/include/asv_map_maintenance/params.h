@@ -69,7 +69,14 @@ struct IcpParams {
 };
 
 /// Dynamic-probability rule of Pomerleau et al. ICRA 2014 (ethzasl_icp_mapping DynamicMapper).
+/// How the evidence of a sweep moves P(dynamic) (dynamic.rule).
+enum class DynamicRule {
+  kPomerleau2014,  // the reference: one Bayesian update per observation, latched at max_dynamic
+  kPersistence,    // a run of misses tested against the point's own record of hits and misses
+};
+
 struct DynamicParams {
+  DynamicRule rule = DynamicRule::kPersistence;
   double prior_dynamic = 0.5;       // [-] P(dynamic) given to a new map point
   double max_angle_rad = 0.02;      // [rad] angular search radius about the sensor origin
   double eps_a = 0.05;              // [-] angular tolerance: distance tolerance d_max = eps_a*range
@@ -77,6 +84,11 @@ struct DynamicParams {
   double alpha = 0.99;              // [-] transition probability static -> static
   double beta = 0.99;               // [-] transition probability dynamic -> dynamic
   double max_dynamic = 0.95;        // [-] P(dynamic) latched at this value once reached
+  double change_prior = 0.01;       // [-] persistence rule: prior probability that a map point
+                                    //     has gone when a run of misses starts
+  double porosity_prior = 0.1;      // [-] persistence rule: Beta(1, this) prior of a point's hit
+                                    //     rate (1: uniform; small: solid until its misses show
+                                    //     it is porous)
   double sensor_range_m = 80.0;     // [m] map points farther from the sensor are not updated
   double origin_chunk_m = 0.2;      // [m] sweep points whose sensor origins lie within this of
                                     //     each other share one angular search grid

@@ -34,6 +34,19 @@ struct MapMetadata {
   std::uint32_t sessions_seen = 0;   // [-] mapping sessions that contributed
 };
 
+/// What the persistence rule (dynamic.rule: persistence) knows of a point: weighted counts of
+/// the sweeps whose reading lay on it (hits, the sweep that created it included) and of those that
+/// saw through it, split into the misses some later hit contradicted and the run of misses since
+/// the last hit. Kept under either rule, so that a map can change rule between sessions.
+struct PointEvidence {
+  float hits = 1.f;      // [-] weighted sweeps that hit the point (1: the one that created it)
+  float misses = 0.f;    // [-] weighted misses followed by a later hit
+  float miss_run = 0.f;  // [-] weighted misses since the last hit
+  // [-] weighted hits in the current mapping session, the creating sweep's not counted; negative
+  // while the session has not observed the point. Not saved: a loaded map starts a session.
+  float session_hits = 0.f;
+};
+
 struct AddPointsResult {
   std::size_t added = 0;
   std::size_t near_existing = 0;  // within new_point_distance of the map: not added
@@ -59,7 +72,11 @@ class PointMap {
 
   /// Appends one fully described point (loading, tests). Does not touch the search structure.
   void appendRaw(const Eigen::Vector3f& position, const Eigen::Vector3f& normal, float p_dynamic,
-                 std::uint32_t observations, double first_seen_s, double last_seen_s);
+                 std::uint32_t observations, double first_seen_s, double last_seen_s,
+                 const PointEvidence& evidence = PointEvidence());
+
+  /// A new mapping session starts: no point has been observed in it yet (PointEvidence).
+  void beginSession();
 
   /// Rebuilds the k-d tree over all points and computes the normals that are missing.
   void rebuildIndex();
@@ -81,6 +98,8 @@ class PointMap {
   const std::vector<double>& firstSeen() const { return first_seen_s_; }
   const std::vector<double>& lastSeen() const { return last_seen_s_; }
   std::vector<double>& lastSeenMutable() { return last_seen_s_; }
+  const std::vector<PointEvidence>& evidence() const { return evidence_; }
+  std::vector<PointEvidence>& evidenceMutable() { return evidence_; }
 
   MapMetadata& metadata() { return metadata_; }
   const MapMetadata& metadata() const { return metadata_; }
@@ -110,6 +129,7 @@ class PointMap {
   std::vector<std::uint32_t> observations_;  // [-] sweeps that confirmed the point
   std::vector<double> first_seen_s_;         // [s]
   std::vector<double> last_seen_s_;          // [s] last confirmation
+  std::vector<PointEvidence> evidence_;      // persistence rule's record
   KdTree tree_;
   std::size_t indexed_count_ = 0;  // points [0, indexed_count_) are in tree_
   std::unordered_set<std::uint64_t> pending_voxels_;
