@@ -50,9 +50,14 @@ std::string defaultConfig(const std::string& given, const std::string& package,
   return share + "/config/" + file;
 }
 
+// mkdir -p: --output results/2026-12-24/run1 on a fresh machine needs its parents too.
 void makeDirectory(const std::string& path) {
-  if (::mkdir(path.c_str(), 0755) != 0 && errno != EEXIST)
-    throw std::runtime_error(path + ": cannot create folder");
+  for (std::size_t slash = path.find('/', 1);; slash = path.find('/', slash + 1)) {
+    const std::string prefix = path.substr(0, slash);
+    if (!prefix.empty() && ::mkdir(prefix.c_str(), 0755) != 0 && errno != EEXIST)
+      throw std::runtime_error(prefix + ": cannot create folder: " + std::strerror(errno));
+    if (slash == std::string::npos) break;
+  }
 }
 
 Eigen::Isometry3d isometryOf(const ae::TrajectorySample& s) {
@@ -130,28 +135,6 @@ std::string describeOptimisation(const mm::SessionOptimisation& r) {
        << " sweep to sweep; change from online: median " << r.median_change_m << " m, max "
        << r.max_change_m << " m.";
   return line.str();
-}
-
-/// A registration as asv_map_maintenance publishes it on icp_odom: the corrected pose of
-/// base_link in the map with the registration's 6x6 covariance.
-nav_msgs::Odometry registrationOdometry(const mm::SweepOutcome& out, const ros::Time& stamp,
-                                        const la::NodeOptions& frames) {
-  nav_msgs::Odometry icp;
-  icp.header.stamp = stamp;
-  icp.header.frame_id = frames.fixed_frame;
-  icp.child_frame_id = frames.base_frame;
-  const Eigen::Vector3d p = out.corrected_pose.translation();
-  const Eigen::Quaterniond q(out.corrected_pose.linear());
-  icp.pose.pose.position.x = p.x();
-  icp.pose.pose.position.y = p.y();
-  icp.pose.pose.position.z = p.z();
-  icp.pose.pose.orientation.x = q.x();
-  icp.pose.pose.orientation.y = q.y();
-  icp.pose.pose.orientation.z = q.z();
-  icp.pose.pose.orientation.w = q.w();
-  for (int r = 0; r < 6; ++r)
-    for (int k = 0; k < 6; ++k) icp.pose.covariance[6 * r + k] = out.registration.covariance(r, k);
-  return icp;
 }
 
 }  // namespace
@@ -614,7 +597,8 @@ void BagSession::fuseRegistration(const mm::SweepOutcome& out, const ros::Time& 
   registrations_csv_ << stamp.toSec() << ',' << p.x() << ',' << p.y() << ',' << p.z() << ','
                      << c(0, 0) << ',' << c(0, 1) << ',' << c(0, 2) << ',' << c(1, 1) << ','
                      << c(1, 2) << ',' << c(2, 2) << '\n';
-  const nav_msgs::Odometry icp = registrationOdometry(out, stamp, laser_frames_);
+  const nav_msgs::Odometry icp =
+      mm::registrationOdometry(out, stamp, laser_frames_.fixed_frame, laser_frames_.base_frame);
   // Fused at once: the filters are ahead of the sweep's stamp, and bridge the delay.
   for (Filter& f : filters_)
     if (f.fed_by_map) f.adapter->onMapFix(icp);

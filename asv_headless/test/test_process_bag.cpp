@@ -267,11 +267,13 @@ TEST_F(ProcessBag, ABagWithoutThrusterCommandsRunsEveryFilterAndSaysSo) {
     }
     ASSERT_GT(dropped, 100u);
   }
-  const std::string dir = kWork + "/no_thrust";
+  // The output's parent folders do not exist yet either: process_bag creates them (mkdir -p).
+  const std::string dir = kWork + "/not_yet/there/no_thrust";
+  const std::string log = kWork + "/no_thrust.txt";
   ASSERT_EQ(run(std::string(PROCESS_BAG_EXECUTABLE) + " --quiet --config " + config() +
-                " --input " + bag_path + " --output " + dir + " > " + dir + ".txt 2>&1"),
+                " --input " + bag_path + " --output " + dir + " > " + log + " 2>&1"),
             0)
-      << readFile(dir + ".txt");
+      << readFile(log);
   const std::string summary = readFile(dir + "/summary.md");
   EXPECT_NE(summary.find("MB3D and MBCF estimate the thrust as an unknown force"),
             std::string::npos)

@@ -110,4 +110,26 @@ sensor_msgs::PointCloud2Ptr cloudFromMap(const PointMap& map,
   return cloud;
 }
 
+nav_msgs::Odometry registrationOdometry(const SweepOutcome& out, const ros::Time& stamp,
+                                        const std::string& map_frame,
+                                        const std::string& base_frame) {
+  nav_msgs::Odometry odom;
+  odom.header.stamp = stamp;
+  odom.header.frame_id = map_frame;
+  odom.child_frame_id = base_frame;
+  const Eigen::Vector3d p = out.corrected_pose.translation();
+  const Eigen::Quaterniond q(out.corrected_pose.linear());
+  odom.pose.pose.position.x = p.x();
+  odom.pose.pose.position.y = p.y();
+  odom.pose.pose.position.z = p.z();
+  odom.pose.pose.orientation.x = q.x();
+  odom.pose.pose.orientation.y = q.y();
+  odom.pose.pose.orientation.z = q.z();
+  odom.pose.pose.orientation.w = q.w();
+  for (int r = 0; r < 6; ++r)
+    for (int c = 0; c < 6; ++c) odom.pose.covariance[6 * r + c] = out.registration.covariance(r, c);
+  odom.twist.covariance[0] = -1.0;  // no twist estimate
+  return odom;
+}
+
 }  // namespace asv_map_maintenance

@@ -201,16 +201,8 @@ void MapMaintenanceRos::onSweep(const sensor_msgs::PointCloud2ConstPtr& cloud) {
     NODELET_WARN_THROTTLE(5.0, "registration rejected, prior kept: %s",
                           out.registration.reason.c_str());
   } else {
-    nav_msgs::OdometryPtr odom(new nav_msgs::Odometry);
-    odom->header.stamp = cloud->header.stamp;
-    odom->header.frame_id = map_frame;
-    odom->child_frame_id = ros_params_.base_frame;
-    odom->pose.pose = tf2::toMsg(out.corrected_pose);
-    for (int r = 0; r < 6; ++r)
-      for (int c = 0; c < 6; ++c)
-        odom->pose.covariance[6 * r + c] = out.registration.covariance(r, c);
-    odom->twist.covariance[0] = -1.0;  // no twist estimate
-    odom_pub_.publish(odom);
+    odom_pub_.publish(nav_msgs::OdometryPtr(new nav_msgs::Odometry(
+        registrationOdometry(out, cloud->header.stamp, map_frame, ros_params_.base_frame))));
     NODELET_DEBUG("registered in %d iterations, overlap %.2f, rms %.3f m, %zu points added",
                   out.registration.iterations, out.registration.overlap_ratio,
                   out.registration.residual_rms_m, out.added.added);

@@ -1,11 +1,15 @@
-// PointCloud2 <-> core types. Fields are read by name (the laser assembler's layout is not
-// included as a header): x y z (required), origin_x origin_y origin_z (required), t_offset
+// ROS messages <-> core types: PointCloud2 sweeps and maps, the registration as Odometry (one
+// builder for the live node and process_bag). Fields are read by name (the laser assembler's layout
+// is not included as a header): x y z (required), origin_x origin_y origin_z (required), t_offset
 // (optional), all FLOAT32.
 #pragma once
 
+#include "asv_map_maintenance/map_maintainer.h"
 #include "asv_map_maintenance/point_map.h"
 #include "asv_map_maintenance/sweep.h"
 
+#include <nav_msgs/Odometry.h>
+#include <ros/time.h>
 #include <sensor_msgs/PointCloud2.h>
 
 #include <string>
@@ -25,5 +29,12 @@ bool addNoReturnFromCloud(const sensor_msgs::PointCloud2& cloud, Sweep* sweep, s
 sensor_msgs::PointCloud2Ptr cloudFromMap(const PointMap& map,
                                          const std::vector<std::size_t>* subset,
                                          const std::string& frame_id);
+
+/// An accepted registration as published on icp_odom: the corrected pose of `base_frame` in
+/// `map_frame`, ICP's covariance (x y z rx ry rz, variance 1e6 along the free directions), no
+/// twist (twist covariance[0] = -1).
+nav_msgs::Odometry registrationOdometry(const SweepOutcome& out, const ros::Time& stamp,
+                                        const std::string& map_frame,
+                                        const std::string& base_frame);
 
 }  // namespace asv_map_maintenance
