@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <streambuf>
 #include <vector>
 
 namespace asv_common {
@@ -56,7 +57,60 @@ void removeTemporariesOfDeadWriters(const std::string& path) {
 
 }  // namespace
 
+namespace {
+
+// An ostream buffer over a file descriptor: 1 MB at a time to write(2), retried on EINTR; the
+// first failure's errno is kept and every later write refused.
+class FdBuffer : public std::streambuf {
+ public:
+  explicit FdBuffer(int fd) : fd_(fd), buffer_(1u << 20) {
+    setp(buffer_.data(), buffer_.data() + buffer_.size());
+  }
+  int error() const { return error_; }
+  bool flushAll() { return flushBuffer(); }
+
+ protected:
+  int_type overflow(int_type c) override {
+    if (!flushBuffer()) return traits_type::eof();
+    if (!traits_type::eq_int_type(c, traits_type::eof())) {
+      *pptr() = traits_type::to_char_type(c);
+      pbump(1);
+    }
+    return traits_type::not_eof(c);
+  }
+  int sync() override { return flushBuffer() ? 0 : -1; }
+
+ private:
+  bool flushBuffer() {
+    const char* p = pbase();
+    std::size_t left = static_cast<std::size_t>(pptr() - pbase());
+    while (left > 0 && error_ == 0) {
+      const ssize_t n = ::write(fd_, p, left);
+      if (n < 0) {
+        if (errno != EINTR) error_ = errno;
+        continue;
+      }
+      p += n;
+      left -= static_cast<std::size_t>(n);
+    }
+    setp(buffer_.data(), buffer_.data() + buffer_.size());
+    return error_ == 0;
+  }
+
+  int fd_;
+  std::vector<char> buffer_;
+  int error_ = 0;
+};
+
+}  // namespace
+
 void writeFileAtomically(const std::string& path, const std::string& text) {
+  writeFileAtomically(path, [&text](std::ostream& os) {
+    os.write(text.data(), static_cast<std::streamsize>(text.size()));
+  });
+}
+
+void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
   removeTemporariesOfDeadWriters(path);
   std::string tmpl = path + ".tmp." + std::to_string(::getpid()) + ".XXXXXX";
   std::vector<char> name(tmpl.begin(), tmpl.end());
@@ -67,17 +121,20 @@ void writeFileAtomically(const std::string& path, const std::string& text) {
                            std::strerror(errno));
   }
   const std::string tmp(name.data());
-  std::size_t written = 0;
-  while (written < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const std::string err = std::strerror(errno);
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      throw AtomicWriteError("cannot write " + tmp + ": " + err);
-    }
-    written += static_cast<std::size_t>(n);
+  FdBuffer buffer(fd);
+  try {
+    std::ostream os(&buffer);
+    write(os);
+  } catch (...) {
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw;
+  }
+  if (!buffer.flushAll()) {
+    const std::string err = std::strerror(buffer.error());
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw AtomicWriteError("cannot write " + tmp + ": " + err);
   }
   if (::fchmod(fd, 0644) != 0 || ::fsync(fd) != 0 || ::close(fd) != 0) {
     const std::string err = std::strerror(errno);

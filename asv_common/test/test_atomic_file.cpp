@@ -6,8 +6,10 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 namespace {
@@ -54,4 +56,29 @@ TEST(AtomicFile, AnUnusableFolderIsAClearErrorNamingTheFile) {
   } catch (const asv_common::AtomicWriteError& e) {
     EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
   }
+}
+
+// Streamed content (metrics.csv of a long bag): larger than the 1 MB buffer arrives whole; a
+// writer that throws part way leaves the previous file and no temporary; a full disk is an error
+// naming the temporary (the write error path is the one the string writer takes, tested by
+// process_bag's full-disk test).
+TEST(AtomicFile, StreamedContentArrivesWholeAndAFailureKeepsThePreviousFile) {
+  const std::string dir = ::testing::TempDir() + "asv_atomic_stream_" + std::to_string(::getpid());
+  ASSERT_EQ(::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str()), 0);
+  const std::string path = dir + "/metrics.csv";
+  std::string expected;
+  for (int i = 0; i < 300000; ++i) expected += "e_pos,mbcf," + std::to_string(i) + ",0.5\n";
+  ASSERT_GT(expected.size(), 3u << 20);
+  asv_common::writeFileAtomically(path, [&](std::ostream& os) {
+    for (int i = 0; i < 300000; ++i) os << "e_pos,mbcf," << i << ",0.5\n";
+  });
+  EXPECT_EQ(readFile(path), expected);
+  EXPECT_THROW(asv_common::writeFileAtomically(path,
+                                               [](std::ostream& os) {
+                                                 os << "half a file";
+                                                 throw std::runtime_error("evaluation failed");
+                                               }),
+               std::runtime_error);
+  EXPECT_EQ(readFile(path), expected);
+  EXPECT_EQ(::system(("test $(ls " + dir + " | wc -l) -eq 1").c_str()), 0) << "a temporary left";
 }

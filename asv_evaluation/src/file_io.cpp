@@ -83,14 +83,20 @@ Trajectory readTum(const std::string& path) {
   return parseTum(buffer.str(), path);
 }
 
-std::string toMetricsCsv(const std::vector<NamedSeries>& series) {
-  std::ostringstream os;
-  os << "metric,series,t,value\n" << std::setprecision(12);
+void writeMetricsCsv(std::ostream& os, const std::vector<NamedSeries>& series) {
+  const std::streamsize precision = os.precision(12);
+  os << "metric,series,t,value\n";
   for (const NamedSeries& s : series) {
     for (std::size_t i = 0; i < s.values->size(); ++i)
       os << s.metric << ',' << s.series << ',' << s.values->t[i] << ',' << s.values->value[i]
          << '\n';
   }
+  os.precision(precision);
+}
+
+std::string toMetricsCsv(const std::vector<NamedSeries>& series) {
+  std::ostringstream os;
+  writeMetricsCsv(os, series);
   return os.str();
 }
 

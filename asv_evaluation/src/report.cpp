@@ -121,12 +121,18 @@ std::string EvaluationReport::toMarkdown() const {
   return os.str();
 }
 
-std::string EvaluationReport::toCsv() const {
+void EvaluationReport::writeCsv(std::ostream& os) const {
   std::vector<NamedSeries> all;
   for (const auto& metric : metrics)
     for (const auto& series : metric.second)
       all.push_back(NamedSeries{metric.first, series.first, &series.second});
-  return toMetricsCsv(all);
+  writeMetricsCsv(os, all);
+}
+
+std::string EvaluationReport::toCsv() const {
+  std::ostringstream os;
+  writeCsv(os);
+  return os.str();
 }
 
 GpsAgreement agreementWithGps(const Trajectory& gps,

@@ -1,5 +1,6 @@
 #include "bag_session.h"
 
+#include <asv_common/atomic_file.h>
 #include <asv_common/bag_errors.h>
 #include <asv_common/strict_config.h>
 #include <asv_msgs/CompassHeading.h>
@@ -726,7 +727,8 @@ std::string BagSession::truthMarkdown(const ae::Trajectory& truth,
   const ae::EvaluationReport report = ae::evaluate(truth, gps_, estimates, eval);
   ae::writeTum(outputFile("trajectories/ground_truth.tum"), truth);
   ae::writeFileAtomically(outputFile("trajectories/ground_truth.csv"), ae::toTrajectoryCsv(truth));
-  ae::writeFileAtomically(outputFile("metrics.csv"), report.toCsv());
+  asv_common::writeFileAtomically(outputFile("metrics.csv"),
+                                  [&report](std::ostream& os) { report.writeCsv(os); });
   ae::writeFileAtomically(outputFile("evaluation.md"), "# Evaluation\n\n" + report.toMarkdown());
   std::ostringstream md;
   md << std::setprecision(4) << "\n## Against ground truth (" << o_.truth_source

@@ -5,6 +5,8 @@
 // next save of the same path.
 #pragma once
 
+#include <functional>
+#include <ostream>
 #include <stdexcept>
 #include <string>
 
@@ -17,5 +19,10 @@ struct AtomicWriteError : std::runtime_error {
 /// Writes `content` to `path` atomically (see above). Throws AtomicWriteError naming the file
 /// and the system's reason. The file is created 0644.
 void writeFileAtomically(const std::string& path, const std::string& content);
+
+/// The same, the content streamed by `write` into the temporary file (buffered), so a large
+/// output (metrics.csv of a 2 h bag: hundreds of MB) never has to sit in memory as one string.
+/// An exception thrown by `write` removes the temporary and propagates; the target is untouched.
+void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write);
 
 }  // namespace asv_common

@@ -2,6 +2,7 @@
 // Every file is written to a temporary name and renamed, so a crash never leaves half a file.
 #pragma once
 
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -34,5 +35,7 @@ struct NamedSeries {
   const MetricSeries* values;
 };
 std::string toMetricsCsv(const std::vector<NamedSeries>& series);
+/// The same rows streamed (a 2 h bag's metrics are hundreds of MB of text).
+void writeMetricsCsv(std::ostream& os, const std::vector<NamedSeries>& series);
 
 }  // namespace asv_evaluation

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <map>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,8 @@ struct EvaluationReport {
   std::string toMarkdown() const;
   /// Every per-sample value: "metric,series,t,value".
   std::string toCsv() const;
+  /// The same, streamed: what process_bag writes (a long bag's CSV need not sit in memory).
+  void writeCsv(std::ostream& os) const;
 };
 
 /// `truth` is the centre of gravity in the map frame (prism already corrected, see
