@@ -16,8 +16,8 @@ void writeFileAtomically(const std::string& path, const std::string& content) {
   asv_common::writeFileAtomically(path, content);  // throws AtomicWriteError (a runtime_error)
 }
 
-std::string toTum(const Trajectory& trajectory) {
-  std::ostringstream os;
+void writeTumRows(std::ostream& os, const Trajectory& trajectory) {
+  const std::streamsize precision = os.precision();
   os << "# " << trajectory.name() << ": t[s] x[m] y[m] z[m] qx qy qz qw (map frame, ENU)\n";
   os << std::setprecision(17);
   for (const TrajectorySample& s : trajectory.samples()) {
@@ -25,15 +25,21 @@ std::string toTum(const Trajectory& trajectory) {
     os << s.t << ' ' << s.position.x() << ' ' << s.position.y() << ' ' << s.position.z() << ' '
        << q.x() << ' ' << q.y() << ' ' << q.z() << ' ' << q.w() << '\n';
   }
+  os.precision(precision);
+}
+
+std::string toTum(const Trajectory& trajectory) {
+  std::ostringstream os;
+  writeTumRows(os, trajectory);
   return os.str();
 }
 
 void writeTum(const std::string& path, const Trajectory& trajectory) {
-  writeFileAtomically(path, toTum(trajectory));
+  asv_common::writeFileAtomically(path, [&](std::ostream& os) { writeTumRows(os, trajectory); });
 }
 
-std::string toTrajectoryCsv(const Trajectory& trajectory) {
-  std::ostringstream os;
+void writeTrajectoryCsvRows(std::ostream& os, const Trajectory& trajectory) {
+  const std::streamsize precision = os.precision();
   os << "t,x,y,z,qx,qy,qz,qw,vx,vy,vz\n" << std::setprecision(17);
   for (const TrajectorySample& s : trajectory.samples()) {
     const Eigen::Quaterniond& q = s.attitude;
@@ -44,7 +50,18 @@ std::string toTrajectoryCsv(const Trajectory& trajectory) {
     else
       os << ",,,\n";
   }
+  os.precision(precision);
+}
+
+std::string toTrajectoryCsv(const Trajectory& trajectory) {
+  std::ostringstream os;
+  writeTrajectoryCsvRows(os, trajectory);
   return os.str();
+}
+
+void writeTrajectoryCsv(const std::string& path, const Trajectory& trajectory) {
+  asv_common::writeFileAtomically(
+      path, [&](std::ostream& os) { writeTrajectoryCsvRows(os, trajectory); });
 }
 
 Trajectory parseTum(const std::string& text, const std::string& source_name) {

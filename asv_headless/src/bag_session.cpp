@@ -177,6 +177,12 @@ ProcessSummary BagSession::run() {
 
 ProcessSummary BagSession::passAndWriteResults() {
   passOverBag();
+  // The bags' indexes (~56 B per message read or written: 150 MB each way for a 2 h bag) are not
+  // needed by the evaluation, whose series are the peak of a long bag's memory.
+  input_.close();
+  closeOutputBag();
+  for (Filter& f : filters_) f.trajectory.shrinkToFit();
+  for (ae::Trajectory* t : {&truth_odometry_, &prism_, &gps_}) t->shrinkToFit();
   checkFilters();
   writeTrajectories();
   const ae::Trajectory truth = truthTrajectory();
@@ -190,7 +196,6 @@ ProcessSummary BagSession::passAndWriteResults() {
   for (const std::string& note : notes_) md << note << "\n\n";
   md << estimatorsMarkdown(&summary) << truthMarkdown(truth, summary)
      << gpsAgreementMarkdown(truth, summary) << laserMarkdown() << writeMapAndDescribe();
-  closeOutputBag();
   ae::writeFileAtomically(outputFile("summary.md"), md.str());
   summary.markdown = md.str();
   return summary;
@@ -646,8 +651,7 @@ void BagSession::checkFilters() const {
 void BagSession::writeTrajectories() {
   for (const Filter& f : filters_) {
     ae::writeTum(outputFile("trajectories/" + f.name + ".tum"), f.trajectory);
-    ae::writeFileAtomically(outputFile("trajectories/" + f.name + ".csv"),
-                            ae::toTrajectoryCsv(f.trajectory));
+    ae::writeTrajectoryCsv(outputFile("trajectories/" + f.name + ".csv"), f.trajectory);
     if (f.fed_by_map)
       ae::writeFileAtomically(outputFile("online_offsets_" + f.name + ".csv"), f.offsets.str());
   }
@@ -678,7 +682,7 @@ void BagSession::moveGpsToBaseLink(const ae::Trajectory& truth) {
   gps_ = ae::mountedPointToBaseLink(gps_, lever_base, attitude, attitude != nullptr,
                                     ae::AlignmentOptions());
   ae::writeTum(outputFile("trajectories/gps.tum"), gps_);
-  ae::writeFileAtomically(outputFile("trajectories/gps.csv"), ae::toTrajectoryCsv(gps_));
+  ae::writeTrajectoryCsv(outputFile("trajectories/gps.csv"), gps_);
 }
 
 std::string BagSession::estimatorsMarkdown(ProcessSummary* summary) const {
@@ -726,7 +730,7 @@ std::string BagSession::truthMarkdown(const ae::Trajectory& truth,
   eval.discontinuity_period = o_.discontinuity_period_s;
   const ae::EvaluationReport report = ae::evaluate(truth, gps_, estimates, eval);
   ae::writeTum(outputFile("trajectories/ground_truth.tum"), truth);
-  ae::writeFileAtomically(outputFile("trajectories/ground_truth.csv"), ae::toTrajectoryCsv(truth));
+  ae::writeTrajectoryCsv(outputFile("trajectories/ground_truth.csv"), truth);
   asv_common::writeFileAtomically(outputFile("metrics.csv"),
                                   [&report](std::ostream& os) { report.writeCsv(os); });
   ae::writeFileAtomically(outputFile("evaluation.md"), "# Evaluation\n\n" + report.toMarkdown());

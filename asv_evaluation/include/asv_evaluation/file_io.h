@@ -22,6 +22,8 @@ void writeTum(const std::string& path, const Trajectory& trajectory);
 /// CSV with header "t,x,y,z,qx,qy,qz,qw,vx,vy,vz" [s, m, -, m/s]; velocity columns empty for
 /// samples without velocity. Spreadsheet- and pandas-friendly companion of the TUM file.
 std::string toTrajectoryCsv(const Trajectory& trajectory);
+/// The same, streamed into `path` atomically (a 2 h trajectory is tens of MB of text).
+void writeTrajectoryCsv(const std::string& path, const Trajectory& trajectory);
 
 /// Parses TUM text; lines starting with '#' are comments. Throws std::runtime_error naming the
 /// source and line on a malformed line. Samples get has_attitude = true, has_velocity = false.

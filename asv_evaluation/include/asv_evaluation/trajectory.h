@@ -40,6 +40,8 @@ class Trajectory {
   Trajectory withDifferentiatedVelocity(double half_window) const;
 
   const std::vector<TrajectorySample>& samples() const { return samples_; }
+  /// Releases the growth slack of the sample storage (up to as much again) once complete.
+  void shrinkToFit() { samples_.shrink_to_fit(); }
   const std::string& name() const { return name_; }
   std::size_t rejected() const { return rejected_; }
   bool empty() const { return samples_.empty(); }
