@@ -86,6 +86,13 @@ if(CATKIN_ENABLE_TESTING)
     endif()
   endforeach()
 
+  # Issue 16's static accuracy (SA >= 99 %) on two 600 s sessions the demo does not use, simulated,
+  # processed and scored against the scene truth by tools/run_seeds.py (make seeds runs 24).
+  add_test(NAME seeds_static_accuracy
+    COMMAND ${CATKIN_DEVEL_PREFIX}/env.sh ${PYTHON_EXECUTABLE}
+            ${CMAKE_CURRENT_SOURCE_DIR}/../tools/run_seeds.py ${CMAKE_CURRENT_BINARY_DIR}/seeds_test
+            --runs windy_waves:7,calm_day:5 --jobs 1 --min-sa 99)
+
   # tools/process_bags.sh: a folder of bags in parallel (as one by one), a broken one named, and
   # a chain of sessions continuing one map. Run in the devel environment (rosrun).
   add_test(NAME process_bags

@@ -4,9 +4,13 @@ and calm_day seeds 1-5, and three-session chains (October, April, October) with 
 triples, each simulated, processed by process_bag and scored by score_map against the scene truth.
 Prints one Markdown table and writes it, with every run's folder, under the results directory.
 
-Usage: run_seeds.py RESULTS_DIR [--jobs N] [--quick] [--config HEADLESS_YAML]
+Usage: run_seeds.py RESULTS_DIR [--jobs N] [--quick | --runs LIST] [--config HEADLESS_YAML]
+                   [--min-sa PERCENT]
   --jobs    runs in parallel (default: the number of cores)
   --quick   windy_waves seeds 1-2 and one chain only (a smoke test of the table)
+  --runs    only these, comma-separated: SCENARIO:SEED (a single session) or chain:A-B-C
+  --min-sa  exit 1 when a run failed or its SA (static classified static, of the decided) is
+            below PERCENT (the test of CI runs two unseen seeds this way)
   --config  process_bag's options (default launch_files/config/headless.yaml); its map.config
             also classifies the points for score_map
 Run inside the devel environment (make seeds does that)."""
@@ -159,11 +163,27 @@ def table(rows):
     return "\n".join(lines) + "\n"
 
 
+def parse_run(text):
+    """SCENARIO:SEED or chain:A-B-C as a job."""
+    kind, _, value = text.partition(":")
+    try:
+        if kind == "chain":
+            seeds = tuple(int(v) for v in value.split("-"))
+            if len(seeds) != len(CHAIN):
+                raise ValueError
+            return ("chain", seeds)
+        return ("single", kind, int(value))
+    except ValueError:
+        sys.exit("run_seeds: --runs takes SCENARIO:SEED or chain:A-B-C, got '%s'" % text)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("results")
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     parser.add_argument("--quick", action="store_true")
+    parser.add_argument("--runs")
+    parser.add_argument("--min-sa", type=float)
     parser.add_argument("--config")
     args = parser.parse_args()
     if args.config:
@@ -177,12 +197,17 @@ def main():
         "config", "scenarios")
     results = os.path.abspath(args.results)
     os.makedirs(results, exist_ok=True)
-    if args.quick:
+    if args.runs:
+        jobs = [parse_run(r) for r in args.runs.split(",")]
+    elif args.quick:
         jobs = [("single", "windy_waves", s) for s in (1, 2)] + [("chain", (4, 5, 6))]
     else:
         jobs = ([("single", "windy_waves", s) for s in range(1, 11)] +
                 [("single", "calm_day", s) for s in range(1, 6)] +
                 [("chain", t) for t in ((4, 5, 6), (7, 8, 9), (11, 12, 13))])
+    for j in jobs:
+        if j[0] == "single" and not os.path.exists(os.path.join(scenario_dir, j[1] + ".yaml")):
+            sys.exit("run_seeds: no scenario %s.yaml in %s" % (j[1], scenario_dir))
     with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
         futures = [pool.submit(single, results, scenario_dir, j[1], j[2]) if j[0] == "single"
                    else pool.submit(chain, results, scenario_dir, j[1]) for j in jobs]
@@ -195,6 +220,13 @@ def main():
         os.fsync(out.fileno())
     os.replace(tmp, os.path.join(results, "seeds.md"))
     sys.stdout.write(text)
+    if args.min_sa is not None:
+        low = [name for name, r in rows
+               if "failed" in r or not 100.0 * r["static_accuracy"] >= args.min_sa]
+        if low:
+            sys.stderr.write("run_seeds: SA below %.1f %% (or failed): %s\n"
+                             % (args.min_sa, ", ".join(low)))
+            sys.exit(1)
 
 
 if __name__ == "__main__":
