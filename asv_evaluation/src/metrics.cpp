@@ -45,6 +45,7 @@ namespace {
 MetricSeries positionDistance(const Trajectory& estimate, const Trajectory& truth,
                               const AlignmentOptions& options, bool horizontal) {
   MetricSeries series;
+  series.reserve(truth.samples().size());  // no growth slack: a 2 h series is ~10 MB
   for (const TrajectorySample& gt : truth.samples()) {
     TrajectorySample est;
     if (!estimate.interpolate(gt.t, options.max_gap, &est)) continue;
@@ -69,6 +70,7 @@ MetricSeries horizontalPositionError(const Trajectory& estimate, const Trajector
 MetricSeries velocityError(const Trajectory& estimate, const Trajectory& truth,
                            const AlignmentOptions& options) {
   MetricSeries series;
+  series.reserve(truth.samples().size());
   for (const TrajectorySample& gt : truth.samples()) {
     if (!gt.has_velocity) continue;
     TrajectorySample est;
@@ -112,6 +114,8 @@ MetricSeries attitudeDiscontinuity(const Trajectory& estimate, double resample_p
 AttitudeErrors attitudeErrors(const Trajectory& estimate, const Trajectory& truth,
                               const AlignmentOptions& options) {
   AttitudeErrors errors;
+  for (MetricSeries* s : {&errors.roll, &errors.pitch, &errors.yaw})
+    s->reserve(truth.samples().size());
   for (const TrajectorySample& gt : truth.samples()) {
     if (!gt.has_attitude) continue;
     TrajectorySample est;

@@ -26,15 +26,29 @@ const char* unitOf(const std::string& metric) {
 
 }  // namespace
 
-EvaluationReport evaluate(const Trajectory& truth_in, const Trajectory& gps,
+namespace {
+TrajectoryRefs refsOf(const std::map<std::string, Trajectory>& trajectories) {
+  TrajectoryRefs refs;
+  for (const auto& named : trajectories) refs.emplace(named.first, &named.second);
+  return refs;
+}
+}  // namespace
+
+EvaluationReport evaluate(const Trajectory& truth, const Trajectory& gps,
                           const std::map<std::string, Trajectory>& estimates,
                           const EvaluationOptions& options) {
+  return evaluate(truth, gps, refsOf(estimates), options);
+}
+
+EvaluationReport evaluate(const Trajectory& truth_in, const Trajectory& gps,
+                          const TrajectoryRefs& estimates, const EvaluationOptions& options) {
   EvaluationReport report;
   report.options = options;
-  const Trajectory truth =
-      hasVelocity(truth_in)
-          ? truth_in
-          : truth_in.withDifferentiatedVelocity(options.truth_velocity_half_window);
+  // The truth as it is when it carries velocity (no copy), else with the derived velocity.
+  Trajectory derived;
+  if (!hasVelocity(truth_in))
+    derived = truth_in.withDifferentiatedVelocity(options.truth_velocity_half_window);
+  const Trajectory& truth = hasVelocity(truth_in) ? truth_in : derived;
   auto& m = report.metrics;
   if (!gps.empty()) {
     // The raw GPS is judged at its own fixes (truth interpolated there): interpolating between
@@ -46,7 +60,7 @@ EvaluationReport evaluate(const Trajectory& truth_in, const Trajectory& gps,
   }
   for (const auto& named : estimates) {
     const std::string& name = named.first;
-    const Trajectory& est = named.second;
+    const Trajectory& est = *named.second;
     m["e_pos"][name] = positionError(est, truth, options.alignment);
     m["e_vel"][name] = velocityError(est, truth, options.alignment);
     m["d_pos"][name] = positionDiscontinuity(est, options.discontinuity_period);
@@ -137,6 +151,10 @@ std::string EvaluationReport::toCsv() const {
 
 GpsAgreement agreementWithGps(const Trajectory& gps,
                               const std::map<std::string, Trajectory>& estimates) {
+  return agreementWithGps(gps, refsOf(estimates));
+}
+
+GpsAgreement agreementWithGps(const Trajectory& gps, const TrajectoryRefs& estimates) {
   GpsAgreement a;
   const auto& fixes = gps.samples();
   if (fixes.size() < 3) return a;
@@ -149,9 +167,9 @@ GpsAgreement agreementWithGps(const Trajectory& gps,
   a.d_vel["gps"] = summarize(
       velocityDiscontinuity(gps.withDifferentiatedVelocity(a.period_s), a.period_s).value);
   for (const auto& e : estimates) {
-    a.distance[e.first] = summarize(horizontalPositionError(e.second, gps, alignment).value);
-    a.d_pos[e.first] = summarize(positionDiscontinuity(e.second, a.period_s).value);
-    a.d_vel[e.first] = summarize(velocityDiscontinuity(e.second, a.period_s).value);
+    a.distance[e.first] = summarize(horizontalPositionError(*e.second, gps, alignment).value);
+    a.d_pos[e.first] = summarize(positionDiscontinuity(*e.second, a.period_s).value);
+    a.d_vel[e.first] = summarize(velocityDiscontinuity(*e.second, a.period_s).value);
   }
   return a;
 }

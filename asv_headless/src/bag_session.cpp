@@ -657,8 +657,9 @@ void BagSession::writeTrajectories() {
   }
 }
 
-ae::Trajectory BagSession::truthTrajectory() const {
-  if (o_.truth_source == "odometry") return truth_odometry_;
+// Called once, after the pass: the odometry truth is handed over, not copied (~70 MB for 2 h).
+ae::Trajectory BagSession::truthTrajectory() {
+  if (o_.truth_source == "odometry") return std::move(truth_odometry_);
   if (o_.truth_source == "prism")
     return ae::mountedPointToBaseLink(prism_, o_.prism_lever_arm, &pose_source_->trajectory, false,
                                       ae::AlignmentOptions());
@@ -724,8 +725,8 @@ std::string BagSession::estimatorsMarkdown(ProcessSummary* summary) const {
 std::string BagSession::truthMarkdown(const ae::Trajectory& truth,
                                       const ProcessSummary& summary) const {
   if (truth.empty()) return "";
-  std::map<std::string, ae::Trajectory> estimates;
-  for (const Filter& f : filters_) estimates.emplace(f.name, f.trajectory);
+  ae::TrajectoryRefs estimates;
+  for (const Filter& f : filters_) estimates.emplace(f.name, &f.trajectory);
   ae::EvaluationOptions eval;
   eval.discontinuity_period = o_.discontinuity_period_s;
   const ae::EvaluationReport report = ae::evaluate(truth, gps_, estimates, eval);
@@ -764,11 +765,11 @@ std::string BagSession::truthMarkdown(const ae::Trajectory& truth,
 std::string BagSession::gpsAgreementMarkdown(const ae::Trajectory& truth,
                                              const ProcessSummary& summary) const {
   if (!truth.empty() || gps_.samples().size() < 3) return "";
-  std::map<std::string, ae::Trajectory> estimates;
+  ae::TrajectoryRefs estimates;
   for (const Filter& f : filters_)
     if (std::find(summary.diverged_filters.begin(), summary.diverged_filters.end(), f.name) ==
         summary.diverged_filters.end())
-      estimates.emplace(f.name, f.trajectory);
+      estimates.emplace(f.name, &f.trajectory);
   const ae::GpsAgreement agreement = ae::agreementWithGps(gps_, estimates);
   std::ostringstream md;
   md << std::setprecision(4)

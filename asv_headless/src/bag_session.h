@@ -76,7 +76,7 @@ class BagSession {
   // ---- Results.
   void checkFilters() const;
   void writeTrajectories();
-  asv_evaluation::Trajectory truthTrajectory() const;
+  asv_evaluation::Trajectory truthTrajectory();
   void moveGpsToBaseLink(const asv_evaluation::Trajectory& truth);
   std::string estimatorsMarkdown(ProcessSummary* summary) const;
   std::string truthMarkdown(const asv_evaluation::Trajectory& truth,

@@ -71,8 +71,10 @@ void BM_IcpSweepAgainstMap(benchmark::State& state) {
 BENCHMARK(BM_IcpSweepAgainstMap)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
 
 // One dynamic update of `readings` against the 1M-point map per iteration.
-void runDynamicUpdates(benchmark::State& state, const Sweep& readings) {
-  const MapMaintenanceParams p;
+void runDynamicUpdates(benchmark::State& state, const Sweep& readings,
+                       DynamicRule rule = DynamicRule::kPersistence) {
+  MapMaintenanceParams p;
+  p.dynamic.rule = rule;
   const auto map = syntheticMap(1000000, p);
   DynamicProbabilityUpdater updater(p.dynamic);
   DynamicUpdateStats st;
@@ -93,6 +95,13 @@ void BM_DynamicUpdate1M(benchmark::State& state) {
   runDynamicUpdates(state, sweep30k());
 }
 BENCHMARK(BM_DynamicUpdate1M)->Unit(benchmark::kMillisecond);
+
+// The same under the reference rule (dynamic.rule: pomerleau2014): the persistence rule's own cost
+// (its record and the posterior per updated point) is the difference.
+void BM_DynamicUpdate1MReferenceRule(benchmark::State& state) {
+  runDynamicUpdates(state, sweep30k(), DynamicRule::kPomerleau2014);
+}
+BENCHMARK(BM_DynamicUpdate1MReferenceRule)->Unit(benchmark::kMillisecond);
 
 // The same sweep with its rays without return as readings, as MapMaintainer passes them
 // (dynamic.use_no_return_rays): the cost of the free-space evidence.

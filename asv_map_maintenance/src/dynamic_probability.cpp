@@ -575,8 +575,10 @@ double persistenceDynamicProbability(const DynamicParams& p, const MapParams& ma
   // Probability of the run of misses if the point is still there: E[(1 - h)^n] for its hit rate
   // h ~ Beta(hits + 1, misses + porosity_prior) = B(a, b + n) / B(a, b).
   const double a = e.hits + 1.0, b = e.misses + p.porosity_prior, n = e.miss_run;
+  // No run (the common case, a point hit again): probability 1, no lgamma needed.
   const double log_present =
-      std::lgamma(b + n) + std::lgamma(a + b) - std::lgamma(b) - std::lgamma(a + b + n);
+      n > 0.0 ? std::lgamma(b + n) + std::lgamma(a + b) - std::lgamma(b) - std::lgamma(a + b + n)
+              : 0.0;
   // If it has gone, every ray sees through it: probability 1.
   const double pi = p.change_prior;
   const double p_gone = pi / (pi + (1.0 - pi) * std::exp(log_present));

@@ -19,6 +19,10 @@ struct MetricSeries {
     value.push_back(v);
   }
   std::size_t size() const { return value.size(); }
+  void reserve(std::size_t n) {
+    t.reserve(n);
+    value.reserve(n);
+  }
 };
 
 struct AlignmentOptions {

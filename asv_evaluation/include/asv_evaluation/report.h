@@ -53,6 +53,10 @@ struct EvaluationReport {
 EvaluationReport evaluate(const Trajectory& truth, const Trajectory& gps,
                           const std::map<std::string, Trajectory>& estimates,
                           const EvaluationOptions& options);
+/// The estimates by name, not copied (a 2 h trajectory is ~60 MB).
+using TrajectoryRefs = std::map<std::string, const Trajectory*>;
+EvaluationReport evaluate(const Trajectory& truth, const Trajectory& gps,
+                          const TrajectoryRefs& estimates, const EvaluationOptions& options);
 
 /// Without ground truth (another vehicle's bag): how each estimate agrees with the GPS fixes and
 /// how smooth it is next to them. `distance` is Eq. 5 in the horizontal plane with the fixes (at
@@ -67,5 +71,6 @@ struct GpsAgreement {
 };
 GpsAgreement agreementWithGps(const Trajectory& gps,
                               const std::map<std::string, Trajectory>& estimates);
+GpsAgreement agreementWithGps(const Trajectory& gps, const TrajectoryRefs& estimates);
 
 }  // namespace asv_evaluation
