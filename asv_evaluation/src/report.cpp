@@ -1,5 +1,7 @@
 #include "asv_evaluation/report.h"
 
+#include <asv_common/atomic_file.h>
+
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -141,6 +143,10 @@ void EvaluationReport::writeCsv(std::ostream& os) const {
     for (const auto& series : metric.second)
       all.push_back(NamedSeries{metric.first, series.first, &series.second});
   writeMetricsCsv(os, all);
+}
+
+void EvaluationReport::writeCsv(const std::string& path) const {
+  asv_common::writeFileAtomically(path, [this](std::ostream& os) { writeCsv(os); });
 }
 
 std::string EvaluationReport::toCsv() const {

@@ -1,6 +1,5 @@
 #include "bag_session.h"
 
-#include <asv_common/atomic_file.h>
 #include <asv_common/bag_errors.h>
 #include <asv_common/strict_config.h>
 #include <asv_msgs/CompassHeading.h>
@@ -732,8 +731,7 @@ std::string BagSession::truthMarkdown(const ae::Trajectory& truth,
   const ae::EvaluationReport report = ae::evaluate(truth, gps_, estimates, eval);
   ae::writeTum(outputFile("trajectories/ground_truth.tum"), truth);
   ae::writeTrajectoryCsv(outputFile("trajectories/ground_truth.csv"), truth);
-  asv_common::writeFileAtomically(outputFile("metrics.csv"),
-                                  [&report](std::ostream& os) { report.writeCsv(os); });
+  report.writeCsv(outputFile("metrics.csv"));
   ae::writeFileAtomically(outputFile("evaluation.md"), "# Evaluation\n\n" + report.toMarkdown());
   std::ostringstream md;
   md << std::setprecision(4) << "\n## Against ground truth (" << o_.truth_source

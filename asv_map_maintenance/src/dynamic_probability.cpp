@@ -540,22 +540,10 @@ inline float pomerleauUpdate(const DynamicParams& p, float p_dynamic, const Pair
   return dyn / sum;
 }
 
-inline float ruleWithRanges(const DynamicParams& p, float p_dynamic, float read_range,
-                            float map_range, float delta, const Eigen::Vector3f& map_rel,
-                            float angle_rad, const Eigen::Vector3f& normal, bool* updated,
-                            bool* confirmed) {
-  const PairEvidence e = pairEvidence(p, read_range, map_range, delta, map_rel, angle_rad, normal);
-  *confirmed = e.confirmed;
-  *updated = e.observed;
-  return e.observed ? pomerleauUpdate(p, p_dynamic, e) : p_dynamic;
-}
-
-}  // namespace
-
-namespace {
 // Re-hit weight from which a point counts as seen again: one reading a quarter-weight, which is
 // about what moves the reference rule's P(dynamic) from the prior 0.5 past the static 0.4.
 constexpr float kConfirmingHitWeight = 0.25f;
+
 }  // namespace
 
 void addPersistenceObservation(float hit_weight, float miss_weight, PointEvidence* e) {
@@ -595,8 +583,11 @@ float updatedDynamicProbability(const DynamicParams& p, float p_dynamic,
                                 const Eigen::Vector3f& read_rel, const Eigen::Vector3f& map_rel,
                                 float angle_rad, const Eigen::Vector3f& normal, bool* updated,
                                 bool* confirmed) {
-  return ruleWithRanges(p, p_dynamic, read_rel.norm(), map_rel.norm(), (read_rel - map_rel).norm(),
-                        map_rel, angle_rad, normal, updated, confirmed);
+  const PairEvidence e = pairEvidence(p, read_rel.norm(), map_rel.norm(),
+                                      (read_rel - map_rel).norm(), map_rel, angle_rad, normal);
+  *confirmed = e.confirmed;
+  *updated = e.observed;
+  return e.observed ? pomerleauUpdate(p, p_dynamic, e) : p_dynamic;
 }
 
 DynamicProbabilityUpdater::DynamicProbabilityUpdater(const DynamicParams& params) : p_(params) {}

@@ -44,6 +44,8 @@ struct EvaluationReport {
   std::string toCsv() const;
   /// The same, streamed: what process_bag writes (a long bag's CSV need not sit in memory).
   void writeCsv(std::ostream& os) const;
+  /// ... into `path` atomically (metrics.csv).
+  void writeCsv(const std::string& path) const;
 };
 
 /// `truth` is the centre of gravity in the map frame (prism already corrected, see

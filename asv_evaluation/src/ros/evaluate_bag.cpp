@@ -10,7 +10,6 @@
 // DIR/metrics.csv and DIR/evaluation.md. Figures: plot_evaluation.py DIR. The GPS baseline is
 // judged at base_link: the antenna's mounting comes from the bag's /tf_static (a direct
 // base_link -> antenna transform) unless --gps-lever-arm gives it.
-#include <asv_common/atomic_file.h>
 #include <asv_common/bag_errors.h>
 #include <geometry_msgs/PointStamped.h>
 #include <nav_msgs/Odometry.h>
@@ -238,8 +237,7 @@ int main(int argc, char** argv) {
     ae::writeTum(traj_dir + "/ground_truth.tum", truth);
     if (!gps.empty()) ae::writeTum(traj_dir + "/gps.tum", gps);
     for (const auto& e : present) ae::writeTum(traj_dir + "/" + e.first + ".tum", e.second);
-    asv_common::writeFileAtomically(args.output + "/metrics.csv",
-                                    [&report](std::ostream& os) { report.writeCsv(os); });
+    report.writeCsv(args.output + "/metrics.csv");
     std::ostringstream md;
     md << "# Evaluation\n\nBags: ";
     for (const std::string& b : args.bags) md << "`" << b << "` ";

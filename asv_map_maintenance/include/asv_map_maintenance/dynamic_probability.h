@@ -77,10 +77,11 @@ class DynamicProbabilityUpdater {
 /// h = w_v * w_d1 * w_p2, which ends that share h of the run (a full hit ends it). P(dynamic) is
 /// the posterior that the point has gone given that run: gone, every ray misses it; present, a run
 /// of n misses has probability E[(1 - h)^n] under the point's own hit rate h ~ Beta(hits + 1,
-/// misses + 1). A solid surface hit ten times is dynamic after three misses in a row, a bare willow
-/// hit one time in six only after some 25. Nothing is latched: a point hit again is static again. A
-/// point no later sweep has hit stays at the prior (unknown) until its misses alone make it
-/// dynamic.
+/// misses + porosity_prior). With the defaults a solid point hit ten times is dynamic after two
+/// misses in a row, one seen once after four, one hit 9 times in 60 (foliage) after 36. Nothing is
+/// latched: a point hit again is static again. Static needs a hit (a quarter weight) in the session
+/// that observes the point; a point no later sweep has hit stays at the prior (unknown) until its
+/// misses alone make it dynamic.
 void addPersistenceObservation(float hit_weight, float miss_weight, PointEvidence* evidence);
 /// P(dynamic) of a point from its record (change_prior: the prior that it has gone).
 double persistenceDynamicProbability(const DynamicParams& p, const MapParams& map,

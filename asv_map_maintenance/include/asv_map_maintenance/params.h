@@ -68,13 +68,14 @@ struct IcpParams {
   int min_correspondences = 50;               // [-] fewer kept pairs is a rejection
 };
 
-/// Dynamic-probability rule of Pomerleau et al. ICRA 2014 (ethzasl_icp_mapping DynamicMapper).
 /// How the evidence of a sweep moves P(dynamic) (dynamic.rule).
 enum class DynamicRule {
   kPomerleau2014,  // the reference: one Bayesian update per observation, latched at max_dynamic
   kPersistence,    // a run of misses tested against the point's own record of hits and misses
 };
 
+/// Dynamic probability: the weights of Pomerleau et al. ICRA 2014 (ethzasl_icp_mapping
+/// DynamicMapper), applied by `rule`.
 struct DynamicParams {
   DynamicRule rule = DynamicRule::kPersistence;
   double prior_dynamic = 0.5;       // [-] P(dynamic) given to a new map point

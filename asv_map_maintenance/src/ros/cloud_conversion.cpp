@@ -117,6 +117,8 @@ nav_msgs::Odometry registrationOdometry(const SweepOutcome& out, const ros::Time
   odom.header.stamp = stamp;
   odom.header.frame_id = map_frame;
   odom.child_frame_id = base_frame;
+  // Written out rather than tf2::toMsg: Debian's tf2_eigen flips the quaternion to w >= 0 and
+  // Noetic's does not; the fed filters must get the same bytes on both.
   const Eigen::Vector3d p = out.corrected_pose.translation();
   const Eigen::Quaterniond q(out.corrected_pose.linear());
   odom.pose.pose.position.x = p.x();
