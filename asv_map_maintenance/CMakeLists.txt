@@ -6,6 +6,9 @@ find_package(catkin REQUIRED COMPONENTS
   tf2 tf2_eigen tf2_ros)
 find_package(Eigen3 REQUIRED)
 find_package(benchmark REQUIRED)
+# Registration, normals, the k-d tree build and the P(dynamic) update run on all cores (the
+# compiler's OpenMP runtime: gcc's libgomp, no package of its own).
+find_package(OpenMP REQUIRED)
 
 add_service_files(FILES
   CorrectPose.srv
@@ -40,7 +43,7 @@ add_library(${PROJECT_NAME}_core
   src/session_pose_graph.cpp
   src/text_cloud_io.cpp
 )
-target_link_libraries(${PROJECT_NAME}_core ${asv_common_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_core ${asv_common_LIBRARIES} OpenMP::OpenMP_CXX)
 
 # --- ROS wrappers --------------------------------------------------------------------------------
 # PointCloud2 <-> core types, exported for the headless bag processor.
@@ -102,7 +105,7 @@ if(CATKIN_ENABLE_TESTING)
     ASV_SHARED_DIR_DEFAULT="${CMAKE_CURRENT_SOURCE_DIR}/../../shared"
     ASV_PACKAGE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   foreach(_test test_kd_tree test_icp_synthetic test_icp_real test_dynamic test_map_io test_config
-      test_maintainer test_dynamic_reuse test_dynamic_nearest test_pose_graph)
+      test_maintainer test_dynamic_reuse test_dynamic_nearest test_pose_graph test_thread_count)
     catkin_add_gtest(${PROJECT_NAME}_${_test} test/${_test}.cpp test/test_scenes.cpp)
     target_link_libraries(${PROJECT_NAME}_${_test} ${PROJECT_NAME}_core ${GTEST_MAIN_LIBRARIES})
     asv_sanitized_gtest(${PROJECT_NAME}_${_test})

@@ -3,6 +3,11 @@
 # values. Used by test_icp_real and bench_asv_map_maintenance.
 # errorMinimizer, transformationCheckers) mapped onto this package's own implementation.
 
+# [-] threads of registration, normals, the k-d tree build and the P(dynamic) update (0 = all
+# cores, as OpenMP sees them: the CPU affinity or OMP_NUM_THREADS); the results are the same for
+# any count; default 0
+threads: 0
+
 reading_filters:                # libpointmatcher readingDataPointsFilters
   min_range_m: 0.5              # [m] drop points closer to their sensor origin (hull, spray); default 0.5
   max_range_m: 80.0             # [m] drop points farther from their sensor origin; default 80

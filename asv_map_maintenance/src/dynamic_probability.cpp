@@ -8,6 +8,8 @@
 #endif
 #include <limits>
 
+#include "parallel.h"
+
 namespace asv_map_maintenance {
 
 namespace {
@@ -540,6 +542,13 @@ inline float pomerleauUpdate(const DynamicParams& p, float p_dynamic, const Pair
   return dyn / sum;
 }
 
+// lgamma without the global `signgam` that std::lgamma writes: the update runs on several threads
+// (the same value; every argument here is positive).
+inline double logGamma(double x) {
+  int sign = 0;
+  return lgamma_r(x, &sign);
+}
+
 // Re-hit weight from which a point counts as seen again: one reading a quarter-weight, which is
 // about what moves the reference rule's P(dynamic) from the prior 0.5 past the static 0.4.
 constexpr float kConfirmingHitWeight = 0.25f;
@@ -565,8 +574,7 @@ double persistenceDynamicProbability(const DynamicParams& p, const MapParams& ma
   const double a = e.hits + 1.0, b = e.misses + p.porosity_prior, n = e.miss_run;
   // No run (the common case, a point hit again): probability 1, no lgamma needed.
   const double log_present =
-      n > 0.0 ? std::lgamma(b + n) + std::lgamma(a + b) - std::lgamma(b) - std::lgamma(a + b + n)
-              : 0.0;
+      n > 0.0 ? logGamma(b + n) + logGamma(a + b) - logGamma(b) - logGamma(a + b + n) : 0.0;
   // If it has gone, every ray sees through it: probability 1.
   const double pi = p.change_prior;
   const double p_gone = pi / (pi + (1.0 - pi) * std::exp(log_present));
@@ -607,6 +615,83 @@ DynamicUpdateStats DynamicProbabilityUpdater::updateExhaustive(const Sweep& swee
 }
 
 namespace {
+
+// Map points of one parallel piece of the update's search (a subtree of the map's k-d tree or a
+// block of points added since its build): enough to amortise a task, small enough for two to eight
+// cores to share the pieces a chunk reaches.
+constexpr std::int32_t kParallelPiecePoints = 4096;
+
+// One thread's share of the search of one chunk: queries collected in visiting order (map points
+// close to each other) and answered kGroup at a time against the chunk's direction grid. Each map
+// point belongs to one piece, so its best-ray entries are written by one thread only.
+class ChunkSearch {
+ public:
+  struct Shared {
+    const DirectionGrid* grid;
+    const Sweep* sweep;
+    const std::vector<Eigen::Vector3f>* ray_dirs;  // per reading: unit ray from its own origin
+    std::vector<float>* best_cos;                  // per map point
+    std::vector<std::int32_t>* best_reading;       // per map point
+    float bin_rad;
+  };
+  ChunkSearch(const Shared& shared, const Chunk& chunk, float cutoff2)
+      : s_(shared), c_(chunk), cutoff2_(cutoff2) {}
+
+  void add(std::int32_t m, const Eigen::Vector3f& q) {
+    const Eigen::Vector3f v = q - c_.origin;
+    const float r2 = v.squaredNorm();
+    if (r2 > cutoff2_ || r2 < 1e-8f) return;
+    const float inv_r = 1.f / std::sqrt(r2);
+    const float sin_el = v.z() * inv_r;
+    // Direction error of using the chunk's mean origin instead of the point's own.
+    const float margin = s_.bin_rad + c_.origin_spread_m * inv_r;
+    // |sin a - sin b| <= |a - b|: no ray of the chunk's elevation band is within margin.
+    if (sin_el < c_.sin_el_min - margin || sin_el > c_.sin_el_max + margin) return;
+    // The point's scratch entries are read when its batch is answered: fetched meanwhile (map
+    // points of a tree leaf are scattered over the map's arrays).
+    __builtin_prefetch(&(*s_.best_cos)[m], 1);
+    __builtin_prefetch(&(*s_.best_reading)[m], 1);
+    batch_m_[batch_n_] = m;
+    batch_q_[batch_n_] = q;
+    batch_dir_[batch_n_] = v * inv_r;
+    batch_chord2_[batch_n_] = DirectionGrid::chord2OfMargin(margin);
+    if (++batch_n_ == kGroup) flush();
+  }
+
+  void flush() {
+    s_.grid->nearestGroup(batch_dir_, batch_chord2_, batch_n_, batch_slot_);
+    for (int i = 0; i < batch_n_; ++i) {
+      if (batch_slot_[i] < 0) continue;
+      const std::int32_t m = batch_m_[i];
+      const std::int32_t j = s_.grid->readingOf(batch_slot_[i]);
+      const Eigen::Vector3f w = batch_q_[i] - s_.sweep->origins[j];
+      const float cos_angle = (*s_.ray_dirs)[j].dot(w) / w.norm();
+      if (cos_angle > (*s_.best_cos)[m]) {
+        (*s_.best_cos)[m] = cos_angle;
+        (*s_.best_reading)[m] = j;
+        touched_first_ = std::min(touched_first_, m);
+        touched_last_ = std::max(touched_last_, m);
+      }
+    }
+    batch_n_ = 0;
+  }
+
+  std::int32_t touchedFirst() const { return touched_first_; }
+  std::int32_t touchedLast() const { return touched_last_; }
+
+ private:
+  static constexpr int kGroup = DirectionGrid::kGroup;
+  const Shared& s_;
+  const Chunk& c_;
+  const float cutoff2_;
+  std::int32_t batch_m_[kGroup];
+  Eigen::Vector3f batch_q_[kGroup], batch_dir_[kGroup];
+  float batch_chord2_[kGroup];  // squared chord of each query's margin
+  std::int32_t batch_slot_[kGroup];
+  int batch_n_ = 0;
+  std::int32_t touched_first_ = std::numeric_limits<std::int32_t>::max();
+  std::int32_t touched_last_ = -1;
+};
 
 // Rows x columns layout; `inv_two_pi` multiplication kept as in the first implementation so that
 // cells (and thus tie-breaking between equally near rays) are bit-identical.
@@ -752,82 +837,67 @@ DynamicUpdateStats DynamicProbabilityUpdater::updateImpl(const Sweep& sweep, Poi
   }
   // The rule for one map point and one chunk: the ray of the chunk nearest in angle about the
   // chunk's mean origin, among those within margin = bin + origin spread / range, replaces the
-  // point's best so far when nearer in angle seen from its own origin.
+  // point's best so far when nearer in angle seen from its own origin. Chunks are taken in order;
+  // within a chunk the map is cut into disjoint pieces (subtrees, blocks of points added since
+  // the last tree build) searched in parallel: every point sees the chunks in the same order for
+  // any thread count, so the result is the same.
   DirectionGrid grid;
-  // Queries of one chunk collected in visiting order (map points close to each other) and
-  // answered kGroup at a time.
-  constexpr int kGroup = DirectionGrid::kGroup;
-  std::int32_t batch_m[kGroup];
-  Eigen::Vector3f batch_q[kGroup], batch_dir[kGroup];
-  float batch_chord2[kGroup];  // squared chord of each query's margin
-  std::int32_t batch_slot[kGroup];
-  int batch_n = 0;
-  const auto flush = [&]() {
-    grid.nearestGroup(batch_dir, batch_chord2, batch_n, batch_slot);
-    for (int i = 0; i < batch_n; ++i) {
-      if (batch_slot[i] < 0) continue;
-      const std::int32_t m = batch_m[i];
-      const std::int32_t j = grid.readingOf(batch_slot[i]);
-      const Eigen::Vector3f w = batch_q[i] - sweep.origins[j];
-      const float cos_angle = ray_dirs_[j].dot(w) / w.norm();
-      if (cos_angle > best_cos_[m]) {
-        best_cos_[m] = cos_angle;
-        best_reading_[m] = j;
-        touched_first = std::min(touched_first, m);
-        touched_last = std::max(touched_last, m);
-      }
-    }
-    batch_n = 0;
-  };
-  const auto searchChunk = [&](const Chunk& c, float cutoff2, std::int32_t m,
-                               const Eigen::Vector3f& q) {
-    const Eigen::Vector3f v = q - c.origin;
-    const float r2 = v.squaredNorm();
-    if (r2 > cutoff2 || r2 < 1e-8f) return;
-    const float inv_r = 1.f / std::sqrt(r2);
-    const float s = v.z() * inv_r;
-    // Direction error of using the chunk's mean origin instead of the point's own.
-    const float margin = bin + c.origin_spread_m * inv_r;
-    // |sin a - sin b| <= |a - b|: no ray of the chunk's elevation band is within margin.
-    if (s < c.sin_el_min - margin || s > c.sin_el_max + margin) return;
-    // The point's scratch entries are read when its batch is answered: fetched meanwhile (map
-    // points of a tree leaf are scattered over the map's arrays).
-    __builtin_prefetch(&best_cos_[m], 1);
-    __builtin_prefetch(&best_reading_[m], 1);
-    batch_m[batch_n] = m;
-    batch_q[batch_n] = q;
-    batch_dir[batch_n] = v * inv_r;
-    batch_chord2[batch_n] = DirectionGrid::chord2OfMargin(margin);
-    if (++batch_n == kGroup) flush();
-  };
+  const int workers = workerThreads(p_.threads);
+  std::vector<KdTree::Subtree> pieces;
+  if (use_tree) pieces = tree.subtrees(kParallelPiecePoints);
+  const std::int32_t n_tree = static_cast<std::int32_t>(use_tree ? tree.size() : 0);
+  const std::int32_t n_pending_blocks =
+      (static_cast<std::int32_t>(n_map) - n_tree + kParallelPiecePoints - 1) / kParallelPiecePoints;
+  const std::int32_t n_pieces =
+      use_tree ? static_cast<std::int32_t>(pieces.size()) + n_pending_blocks : 1;
+  ChunkSearch::Shared shared{&grid, &sweep, &ray_dirs_, &best_cos_, &best_reading_, bin};
   for (const Chunk& c : chunks) {
     grid.build(c, bin);
     // A map point farther than every reading (plus the tolerances) can only be occluded.
     const float cutoff = c.max_range_m * (1.f + eps_a) + eps_d + c.origin_spread_m;
     const float cutoff2 = std::min(range2, cutoff * cutoff);
-    if (!use_tree) {
-      for (const std::int32_t m : candidates_) searchChunk(c, cutoff2, m, pos[m]);
-      flush();
-      continue;
-    }
-    // The map's k-d tree: subtrees whose bounding ball no ray of the chunk can reach are skipped.
     const float cutoff_m = std::sqrt(cutoff2);
-    tree.walk([&](const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, std::int32_t begin,
-                  std::int32_t end) {
-      const Eigen::Vector3f center = 0.5f * (lo + hi);
-      const float radius_m = 0.5f * (hi - lo).norm();
-      if (!chunkMayReach(c, center, radius_m, cutoff_m, bin, row_cols, row_cos_min, rowOf))
-        return false;
-      if (end - begin > kWalkNodePoints) return true;
-      for (std::int32_t k = begin; k < end; ++k)
-        searchChunk(c, cutoff2, tree.originalIndex(k), tree.leafPoint(k));
-      flush();
-      return false;
-    });
-    // Points added since the last tree build.
-    for (std::size_t m = tree.size(); m < n_map; ++m)
-      searchChunk(c, cutoff2, static_cast<std::int32_t>(m), pos[m]);
-    flush();
+    std::int32_t chunk_first = touched_first, chunk_last = touched_last;
+#pragma omp parallel num_threads(workers) if (workers > 1 && n_pieces > 1) \
+    reduction(min                                                          \
+              : chunk_first) reduction(max                                 \
+                                       : chunk_last)
+    {
+      ChunkSearch search(shared, c, cutoff2);
+#pragma omp for schedule(dynamic, 1)
+      for (std::int32_t piece = 0; piece < n_pieces; ++piece) {
+        if (!use_tree) {
+          for (const std::int32_t m : candidates_) search.add(m, pos[m]);
+        } else if (piece < static_cast<std::int32_t>(pieces.size())) {
+          // The map's k-d tree: subtrees whose bounding ball no ray of the chunk can reach are
+          // skipped.
+          tree.walk(pieces[piece], [&](const Eigen::Vector3f& lo, const Eigen::Vector3f& hi,
+                                       std::int32_t begin, std::int32_t end) {
+            const Eigen::Vector3f center = 0.5f * (lo + hi);
+            const float radius_m = 0.5f * (hi - lo).norm();
+            if (!chunkMayReach(c, center, radius_m, cutoff_m, bin, row_cols, row_cos_min, rowOf))
+              return false;
+            if (end - begin > kWalkNodePoints) return true;
+            for (std::int32_t k = begin; k < end; ++k)
+              search.add(tree.originalIndex(k), tree.leafPoint(k));
+            search.flush();
+            return false;
+          });
+        } else {
+          // Points added since the last tree build.
+          const std::int32_t block = piece - static_cast<std::int32_t>(pieces.size());
+          const std::int32_t first = n_tree + block * kParallelPiecePoints;
+          const std::int32_t last =
+              std::min(static_cast<std::int32_t>(n_map), first + kParallelPiecePoints);
+          for (std::int32_t m = first; m < last; ++m) search.add(m, pos[m]);
+        }
+        search.flush();
+      }
+      chunk_first = std::min(chunk_first, search.touchedFirst());
+      chunk_last = std::max(chunk_last, search.touchedLast());
+    }
+    touched_first = chunk_first;
+    touched_last = chunk_last;
   }
   auto& p_dyn = map->pDynamicMutable();
   auto& observations = map->observationsMutable();
@@ -835,10 +905,14 @@ DynamicUpdateStats DynamicProbabilityUpdater::updateImpl(const Sweep& sweep, Poi
   auto& evidence = map->evidenceMutable();
   const auto& normals = map->normals();
   const bool has_times = !sweep.time_offsets_s.empty();
+  // Each map point's update reads and writes only its own entries; the counts are integer sums.
+  std::size_t matched = 0, occluded = 0, updated = 0, latched = 0, confirmed = 0;
+#pragma omp parallel for num_threads(workers) if (workers > 1) schedule(static, 4096) \
+    reduction(+ : matched, occluded, updated, latched, confirmed)
   for (std::int32_t m = touched_first; m <= touched_last; ++m) {
     const std::int32_t j = best_reading_[m];
     if (j < 0 || best_cos_[m] < cos_max_angle) continue;
-    ++stats.matched;
+    ++matched;
     const Eigen::Vector3f& o = sweep.origins[j];
     const Eigen::Vector3f read_rel = sweep.points[j] - o;
     const Eigen::Vector3f map_rel = pos[m] - o;
@@ -846,31 +920,36 @@ DynamicUpdateStats DynamicProbabilityUpdater::updateImpl(const Sweep& sweep, Poi
     const float map_range = map_rel.norm();
     // Most matched points of a sweep lie behind its readings: decided before the angle is needed.
     if (occludedByReading(p_, read_range, map_range)) {
-      ++stats.occluded;
+      ++occluded;
       continue;
     }
     const float angle = std::acos(std::min(1.f, best_cos_[m]));
     const PairEvidence e = pairEvidence(p_, read_range, map_range, (read_rel - map_rel).norm(),
                                         map_rel, angle, normals[m]);
     if (!e.observed) {
-      ++stats.occluded;
+      ++occluded;
       continue;
     }
-    ++stats.updated;
+    ++updated;
     PointEvidence& record = evidence[m];
     addPersistenceObservation(e.weight * e.on_point, e.weight * e.seen_through, &record);
     if (p_.rule == DynamicRule::kPomerleau2014) {
-      if (p_dyn[m] >= static_cast<float>(p_.max_dynamic)) ++stats.latched;
+      if (p_dyn[m] >= static_cast<float>(p_.max_dynamic)) ++latched;
       p_dyn[m] = pomerleauUpdate(p_, p_dyn[m], e);
     } else {
       p_dyn[m] = static_cast<float>(persistenceDynamicProbability(p_, map->params(), record));
     }
     if (e.confirmed) {
-      ++stats.confirmed;
+      ++confirmed;
       ++observations[m];
       last_seen[m] = sweep.stamp_s + (has_times ? sweep.time_offsets_s[j] : 0.f);
     }
   }
+  stats.matched += matched;
+  stats.occluded += occluded;
+  stats.updated += updated;
+  stats.latched += latched;
+  stats.confirmed += confirmed;
   if (touched_first <= touched_last) {
     std::fill(best_cos_.begin() + touched_first, best_cos_.begin() + touched_last + 1, -2.f);
     std::fill(best_reading_.begin() + touched_first, best_reading_.begin() + touched_last + 1, -1);

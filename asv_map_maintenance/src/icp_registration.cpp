@@ -1,6 +1,7 @@
 #include "asv_map_maintenance/icp_registration.h"
 
 #include "asv_map_maintenance/point_filters.h"
+#include "parallel.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -206,7 +207,9 @@ RegistrationResult IcpRegistration::registerPoints(const std::vector<Eigen::Vect
   std::vector<Eigen::Vector3f> moved(reading.size());
   std::vector<Pair> pairs;
   pairs.reserve(reading.size());
-  std::vector<int> hints(reading.size(), -1);  // leaf index of the previous nearest neighbour
+  std::vector<int> hints(reading.size(), -1);     // leaf index of the previous nearest neighbour
+  std::vector<float> nearest_d2(reading.size());  // [m^2] to it
+  const int workers = workerThreads(icp_.threads);
   Eigen::Isometry3d T = initial_guess;
   Eigen::Matrix<double, 6, 6> H;
   Eigen::Matrix<double, 6, 1> g;
@@ -223,15 +226,23 @@ RegistrationResult IcpRegistration::registerPoints(const std::vector<Eigen::Vect
     const Eigen::Vector3f t = T.translation().cast<float>();
     const float overlap_d2 = static_cast<float>(icp_.overlap_distance_m * icp_.overlap_distance_m);
     const float search_d2 = std::max(max_d2, overlap_d2);
+    // The searches (most of the cost) in parallel, each point's answer in its own slot; the pairs
+    // are then gathered in reading order, so any thread count gives the same pairs.
+    const std::int64_t n_searched =
+        static_cast<std::int64_t>((reading.size() + stride - 1) / stride);
+#pragma omp parallel for num_threads(workers) if (workers > 1) schedule(static)
+    for (std::int64_t s = 0; s < n_searched; ++s) {
+      const std::size_t i = static_cast<std::size_t>(s) * stride;
+      moved[i] = R * reading[i] + t;
+      hints[i] = tree.nearestLeaf(moved[i], search_d2, hints[i], &nearest_d2[i]);
+    }
     pairs.clear();
     std::size_t overlap = 0;
     for (std::size_t i = 0; i < reading.size(); i += stride) {
-      moved[i] = R * reading[i] + t;
-      float d2 = 0.f;
-      const int leaf = tree.nearestLeaf(moved[i], search_d2, hints[i], &d2);
-      hints[i] = leaf;
+      const int leaf = hints[i];
       if (leaf < 0) continue;
       const int j = tree.originalIndex(leaf);
+      const float d2 = nearest_d2[i];
       if (d2 <= overlap_d2) ++overlap;
       if (d2 > max_d2 || !normals[j].allFinite()) continue;
       pairs.push_back(Pair{d2, static_cast<std::int32_t>(i), j});

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <numeric>
 
+#include "parallel.h"
+
 namespace asv_map_maintenance {
 
 void KdTree::clear() {
@@ -11,7 +13,7 @@ void KdTree::clear() {
   original_index_.clear();
 }
 
-void KdTree::build(const std::vector<Eigen::Vector3f>& points, int leaf_size) {
+void KdTree::build(const std::vector<Eigen::Vector3f>& points, int leaf_size, int threads) {
   clear();
   leaf_size_ = std::max(1, leaf_size);
   if (points.empty()) return;
@@ -23,17 +25,38 @@ void KdTree::build(const std::vector<Eigen::Vector3f>& points, int leaf_size) {
   std::vector<std::int32_t> order(points.size());
   std::iota(order.begin(), order.end(), 0);
   nodes_.reserve(2 * points.size() / static_cast<std::size_t>(leaf_size_) + 2);
-  buildRecursive(&order, 0, static_cast<std::int32_t>(order.size()), points);
+  const int workers = workerThreads(threads);
+  // 2^4 tasks keep two to eight cores busy; the levels above them are a small share of the work.
+  const int task_depth = workers > 1 ? 4 : 0;
+  const std::int32_t n = static_cast<std::int32_t>(order.size());
+#pragma omp parallel num_threads(workers) if (workers > 1)
+#pragma omp single
+  buildRecursive(&nodes_, &order, 0, n, points, leaf_size_, task_depth);
   leaf_points_.resize(order.size());
-  for (std::size_t i = 0; i < order.size(); ++i) leaf_points_[i] = points[order[i]];
+#pragma omp parallel for num_threads(workers) if (workers > 1) schedule(static)
+  for (std::int32_t i = 0; i < n; ++i) leaf_points_[i] = points[order[i]];
   original_index_ = std::move(order);
 }
 
-std::int32_t KdTree::buildRecursive(std::vector<std::int32_t>* order, std::int32_t begin,
-                                    std::int32_t end, const std::vector<Eigen::Vector3f>& points) {
-  const std::int32_t id = static_cast<std::int32_t>(nodes_.size());
-  nodes_.push_back(Node{0.f, begin, end, -1, 0});
-  if (end - begin <= leaf_size_) return id;
+namespace {
+// Appends the nodes of a subtree built on its own (root at index 0) after those of `nodes`.
+template <typename Node>
+void appendSubtree(const std::vector<Node>& subtree, std::vector<Node>* nodes) {
+  const std::int32_t offset = static_cast<std::int32_t>(nodes->size());
+  for (Node node : subtree) {
+    if (node.right >= 0) node.right += offset;
+    nodes->push_back(node);
+  }
+}
+}  // namespace
+
+std::int32_t KdTree::buildRecursive(std::vector<Node>* nodes, std::vector<std::int32_t>* order,
+                                    std::int32_t begin, std::int32_t end,
+                                    const std::vector<Eigen::Vector3f>& points, int leaf_size,
+                                    int task_depth) {
+  const std::int32_t id = static_cast<std::int32_t>(nodes->size());
+  nodes->push_back(Node{0.f, begin, end, -1, 0});
+  if (end - begin <= leaf_size) return id;
   Eigen::Vector3f lo = points[(*order)[begin]];
   Eigen::Vector3f hi = lo;
   for (std::int32_t i = begin; i < end; ++i) {
@@ -47,18 +70,58 @@ std::int32_t KdTree::buildRecursive(std::vector<std::int32_t>* order, std::int32
   std::nth_element(order->begin() + begin, order->begin() + mid, order->begin() + end,
                    [&](std::int32_t a, std::int32_t b) { return points[a][dim] < points[b][dim]; });
   const float split = points[(*order)[mid]][dim];
-  buildRecursive(order, begin, mid, points);
-  const std::int32_t right = buildRecursive(order, mid, end, points);
-  nodes_[id].split = split;
-  nodes_[id].dim = dim;
-  nodes_[id].right = right;
+  std::int32_t right = -1;
+  if (task_depth > 0) {
+    // The children sort disjoint ranges of `order` into their own node vectors, appended in the
+    // serial build's order (left subtree right after its parent): the same tree for any thread
+    // count.
+    std::vector<Node> left_nodes, right_nodes;
+#pragma omp task default(shared)
+    buildRecursive(&left_nodes, order, begin, mid, points, leaf_size, task_depth - 1);
+#pragma omp task default(shared)
+    buildRecursive(&right_nodes, order, mid, end, points, leaf_size, task_depth - 1);
+#pragma omp taskwait
+    appendSubtree(left_nodes, nodes);
+    right = static_cast<std::int32_t>(nodes->size());
+    appendSubtree(right_nodes, nodes);
+  } else {
+    buildRecursive(nodes, order, begin, mid, points, leaf_size, 0);
+    right = buildRecursive(nodes, order, mid, end, points, leaf_size, 0);
+  }
+  Node& node = (*nodes)[id];
+  node.split = split;
+  node.dim = dim;
+  node.right = right;
   return id;
+}
+
+std::vector<KdTree::Subtree> KdTree::subtrees(std::int32_t max_points) const {
+  std::vector<Subtree> out;
+  if (!nodes_.empty()) subtreesRecursive(0, bounds_lo_, bounds_hi_, max_points, &out);
+  return out;
+}
+
+void KdTree::subtreesRecursive(std::int32_t id, const Eigen::Vector3f& lo,
+                               const Eigen::Vector3f& hi, std::int32_t max_points,
+                               std::vector<Subtree>* out) const {
+  const Node& node = nodes_[id];
+  if (node.end - node.begin <= max_points || node.right < 0) {
+    out->push_back(Subtree{id, lo, hi});
+    return;
+  }
+  // The children's boxes as walk() computes them (left <= split <= right).
+  Eigen::Vector3f left_hi = hi, right_lo = lo;
+  left_hi[node.dim] = node.split;
+  right_lo[node.dim] = node.split;
+  subtreesRecursive(id + 1, lo, left_hi, max_points, out);
+  subtreesRecursive(node.right, right_lo, hi, max_points, out);
 }
 
 int KdTree::nearest(const Eigen::Vector3f& query, float max_distance_sq, float* distance_sq) const {
   float best_d2 = max_distance_sq;
   std::int32_t best = -1;
-  if (!nodes_.empty()) nearestRecursive(0, query, &best_d2, &best);
+  Eigen::Vector3f offsets = Eigen::Vector3f::Zero();
+  if (!nodes_.empty()) nearestRecursive(0, query, &offsets, 0.f, &best_d2, &best);
   if (distance_sq) *distance_sq = best_d2;
   return best < 0 ? -1 : original_index_[best];
 }
@@ -74,12 +137,18 @@ int KdTree::nearestLeaf(const Eigen::Vector3f& query, float max_distance_sq, int
       best = hint_leaf;
     }
   }
-  if (!nodes_.empty()) nearestRecursive(0, query, &best_d2, &best);
+  Eigen::Vector3f offsets = Eigen::Vector3f::Zero();
+  if (!nodes_.empty()) nearestRecursive(0, query, &offsets, 0.f, &best_d2, &best);
   if (distance_sq) *distance_sq = best_d2;
   return best;
 }
 
-void KdTree::nearestRecursive(std::int32_t node_id, const Eigen::Vector3f& q, float* best_d2,
+// The far child of a node lies beyond its split plane: its distance along the split axis is at
+// least |diff|, which replaces that axis' share of the box distance (as nanoflann does). Visiting
+// order is unchanged (near child first) and a child is skipped only when no point in it can be
+// strictly nearer, so the answers are those of a plain split-plane search.
+void KdTree::nearestRecursive(std::int32_t node_id, const Eigen::Vector3f& q,
+                              Eigen::Vector3f* offsets, float box_d2, float* best_d2,
                               std::int32_t* best) const {
   const Node& node = nodes_[node_id];
   if (node.right < 0) {
@@ -95,48 +164,83 @@ void KdTree::nearestRecursive(std::int32_t node_id, const Eigen::Vector3f& q, fl
   const float diff = q[node.dim] - node.split;
   const std::int32_t near_child = diff < 0.f ? node_id + 1 : node.right;
   const std::int32_t far_child = diff < 0.f ? node.right : node_id + 1;
-  nearestRecursive(near_child, q, best_d2, best);
-  if (diff * diff < *best_d2) nearestRecursive(far_child, q, best_d2, best);
+  nearestRecursive(near_child, q, offsets, box_d2, best_d2, best);
+  const float old_offset = (*offsets)[node.dim];
+  const float far_d2 = box_d2 - old_offset * old_offset + diff * diff;
+  if (far_d2 < *best_d2) {
+    (*offsets)[node.dim] = diff;
+    nearestRecursive(far_child, q, offsets, far_d2, best_d2, best);
+    (*offsets)[node.dim] = old_offset;
+  }
 }
+
+// The k best candidates by (squared distance, leaf index), kept sorted: a fixed-capacity insertion
+// list (k is a neighbourhood size, tens) in a per-thread buffer, so a query allocates nothing.
+struct KdTree::KnnResult {
+  KnnResult(int k, float max_d2) : k(static_cast<std::size_t>(k)), max_d2(max_d2) {
+    static thread_local std::vector<std::pair<float, std::int32_t>> buffer;
+    buffer.resize(this->k);
+    items = buffer.data();
+  }
+  // Candidates must be below this [m^2] (ties at the k-th distance may still enter).
+  float bound() const { return count < k ? max_d2 : items[count - 1].first; }
+  void offer(float d2, std::int32_t leaf) {
+    if (count == k) {
+      const auto& worst = items[count - 1];
+      if (d2 > worst.first || (d2 == worst.first && leaf > worst.second)) return;
+    } else if (!(d2 < max_d2)) {
+      return;
+    }
+    std::size_t pos = count < k ? count++ : count - 1;
+    const std::pair<float, std::int32_t> item(d2, leaf);
+    while (pos > 0 && item < items[pos - 1]) {
+      items[pos] = items[pos - 1];
+      --pos;
+    }
+    items[pos] = item;
+  }
+  const std::size_t k;
+  const float max_d2;
+  std::size_t count = 0;
+  std::pair<float, std::int32_t>* items = nullptr;
+};
 
 void KdTree::knn(const Eigen::Vector3f& query, int k, float max_distance_sq,
                  std::vector<int>* indices, std::vector<float>* distances_sq) const {
   indices->clear();
   if (distances_sq) distances_sq->clear();
   if (nodes_.empty() || k <= 0) return;
-  std::vector<std::pair<float, std::int32_t>> heap;
-  heap.reserve(static_cast<std::size_t>(k) + 1);
-  float worst_d2 = max_distance_sq;
-  knnRecursive(0, query, k, &worst_d2, &heap);
-  std::sort_heap(heap.begin(), heap.end());
-  for (const auto& e : heap) {
-    indices->push_back(original_index_[e.second]);
-    if (distances_sq) distances_sq->push_back(e.first);
+  KnnResult result(k, max_distance_sq);
+  Eigen::Vector3f offsets = Eigen::Vector3f::Zero();
+  knnRecursive(0, query, &offsets, 0.f, &result);
+  for (std::size_t i = 0; i < result.count; ++i) {
+    indices->push_back(original_index_[result.items[i].second]);
+    if (distances_sq) distances_sq->push_back(result.items[i].first);
   }
 }
 
-void KdTree::knnRecursive(std::int32_t node_id, const Eigen::Vector3f& q, int k, float* worst_d2,
-                          std::vector<std::pair<float, std::int32_t>>* heap) const {
+void KdTree::knnRecursive(std::int32_t node_id, const Eigen::Vector3f& q, Eigen::Vector3f* offsets,
+                          float box_d2, KnnResult* result) const {
   const Node& node = nodes_[node_id];
   if (node.right < 0) {
     for (std::int32_t i = node.begin; i < node.end; ++i) {
       const float d2 = (leaf_points_[i] - q).squaredNorm();
-      if (d2 >= *worst_d2) continue;
-      heap->emplace_back(d2, i);
-      std::push_heap(heap->begin(), heap->end());
-      if (static_cast<int>(heap->size()) > k) {
-        std::pop_heap(heap->begin(), heap->end());
-        heap->pop_back();
-      }
-      if (static_cast<int>(heap->size()) == k) *worst_d2 = heap->front().first;
+      if (d2 <= result->bound()) result->offer(d2, i);
     }
     return;
   }
   const float diff = q[node.dim] - node.split;
   const std::int32_t near_child = diff < 0.f ? node_id + 1 : node.right;
   const std::int32_t far_child = diff < 0.f ? node.right : node_id + 1;
-  knnRecursive(near_child, q, k, worst_d2, heap);
-  if (diff * diff < *worst_d2) knnRecursive(far_child, q, k, worst_d2, heap);
+  knnRecursive(near_child, q, offsets, box_d2, result);
+  const float old_offset = (*offsets)[node.dim];
+  const float far_d2 = box_d2 - old_offset * old_offset + diff * diff;
+  // <=: a point at exactly the k-th distance with a lower leaf index still replaces it.
+  if (far_d2 <= result->bound()) {
+    (*offsets)[node.dim] = diff;
+    knnRecursive(far_child, q, offsets, far_d2, result);
+    (*offsets)[node.dim] = old_offset;
+  }
 }
 
 void KdTree::radius(const Eigen::Vector3f& query, float radius, std::vector<int>* indices) const {

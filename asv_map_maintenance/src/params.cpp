@@ -9,6 +9,9 @@ MapMaintenanceParams readParams(asv_common::StrictConfig* c, const std::string& 
   const auto k = [&prefix](const std::string& key) { return prefix + key; };
   constexpr double kInf = asv_common::StrictConfig::kInf;
 
+  p.threads = c->getInt(k("threads"), 0, 1024);
+  p.map_filters.threads = p.icp.threads = p.dynamic.threads = p.threads;
+
   auto& rf = p.reading_filters;
   rf.min_range_m = c->getDouble(k("reading_filters.min_range_m"), 0.0, 1000.0);
   rf.max_range_m = c->getDouble(k("reading_filters.max_range_m"), 0.01, 10000.0);

@@ -1,6 +1,7 @@
 #include "asv_map_maintenance/point_map.h"
 
 #include "asv_map_maintenance/point_filters.h"
+#include "parallel.h"
 
 #include <Eigen/Eigenvalues>
 
@@ -61,16 +62,24 @@ void PointMap::beginSession() {
 AddPointsResult PointMap::addPoints(const std::vector<Eigen::Vector3f>& points, double stamp_s,
                                     double prior_dynamic) {
   AddPointsResult result;
-  const float d = static_cast<float>(params_.new_point_distance_m);
-  const float inv_voxel = 1.0f / d;
   for (const auto& p : points) {
     if (!p.allFinite()) throw std::invalid_argument("PointMap::addPoints: non-finite point");
+  }
+  const float d = static_cast<float>(params_.new_point_distance_m);
+  const float inv_voxel = 1.0f / d;
+  // The tree queries (most of the cost) in parallel, then the voxel hash and the appends in the
+  // reading's order: the same map for any thread count.
+  const std::int64_t n = static_cast<std::int64_t>(points.size());
+  std::vector<char> near_indexed(points.size());
+  const int workers = workerThreads(filter_params_.threads);
+#pragma omp parallel for num_threads(workers) if (workers > 1 && n > 1024) schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
     float d2 = 0.f;
-    if (tree_.nearest(p, d * d, &d2) >= 0) {
-      ++result.near_existing;
-      continue;
-    }
-    if (!pending_voxels_.insert(voxelKey(p, inv_voxel)).second) {
+    near_indexed[i] = tree_.nearest(points[i], d * d, &d2) >= 0;
+  }
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3f& p = points[i];
+    if (near_indexed[i] || !pending_voxels_.insert(voxelKey(p, inv_voxel)).second) {
       ++result.near_existing;
       continue;
     }
@@ -99,22 +108,32 @@ bool PointMap::rebuildIndexIfStale() {
 }
 
 void PointMap::rebuildIndex() {
-  tree_.build(positions_, filter_params_.kdtree_leaf_size);
+  tree_.build(positions_, filter_params_.kdtree_leaf_size, filter_params_.threads);
   const std::size_t first_new = indexed_count_;
   indexed_count_ = positions_.size();
   pending_voxels_.clear();
-  std::vector<int> idx;
-  std::vector<float> d2;
-  for (std::size_t i = first_new; i < positions_.size(); ++i) {
-    if (!normals_[i].allFinite()) computeNormal(i, &idx, &d2);
-  }
+  computeNormals(first_new, /*only_missing=*/true);
 }
 
 void PointMap::recomputeAllNormals() {
   if (indexed_count_ != positions_.size()) rebuildIndex();
-  std::vector<int> idx;
-  std::vector<float> d2;
-  for (std::size_t i = 0; i < positions_.size(); ++i) computeNormal(i, &idx, &d2);
+  computeNormals(0, /*only_missing=*/false);
+}
+
+void PointMap::computeNormals(std::size_t first, bool only_missing) {
+  // Each normal depends only on the tree: any thread count gives the same normals.
+  const std::int64_t n = static_cast<std::int64_t>(positions_.size());
+  const int workers = workerThreads(filter_params_.threads);
+#pragma omp parallel num_threads(workers) if (workers > 1 && \
+                                              n - static_cast <std::int64_t>(first) > 1024)
+  {
+    std::vector<int> idx;
+    std::vector<float> d2;
+#pragma omp for schedule(dynamic, 512)
+    for (std::int64_t i = static_cast<std::int64_t>(first); i < n; ++i) {
+      if (!only_missing || !normals_[i].allFinite()) computeNormal(i, &idx, &d2);
+    }
+  }
 }
 
 void PointMap::computeNormal(std::size_t i, std::vector<int>* idx, std::vector<float>* d2) {

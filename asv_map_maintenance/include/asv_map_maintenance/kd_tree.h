@@ -2,7 +2,10 @@
 //
 // The map keeps one of these between registrations and rebuilds it only when enough points were
 // added, so that a sweep's nearest-neighbour queries never pay for a build. Points are copied in
-// leaf order so that a leaf scan touches contiguous memory.
+// leaf order so that a leaf scan touches contiguous memory. Searches prune by the distance to a
+// node's box (accumulated per axis), not only to its split plane. The build runs its top levels
+// as parallel tasks; the tree (its nodes, their order, every answer) is the same for any number
+// of threads.
 #pragma once
 
 #include <Eigen/Core>
@@ -15,9 +18,10 @@ namespace asv_map_maintenance {
 
 class KdTree {
  public:
-  /// Builds the tree over `points` (indices into this vector are returned by queries).
-  /// Non-finite points must not be passed: the map never stores them.
-  void build(const std::vector<Eigen::Vector3f>& points, int leaf_size = 12);
+  /// Builds the tree over `points` (indices into this vector are returned by queries) on up to
+  /// `threads` threads (0: all cores). Non-finite points must not be passed: the map never stores
+  /// them.
+  void build(const std::vector<Eigen::Vector3f>& points, int leaf_size = 12, int threads = 1);
   void clear();
 
   /// Index of the nearest point within sqrt(max_distance_sq) [m], or -1 when there is none;
@@ -30,11 +34,27 @@ class KdTree {
                   float* distance_sq) const;
   int originalIndex(int leaf) const { return original_index_[leaf]; }
   /// The k nearest points sorted by distance (fewer when the tree holds fewer, or when they are
-  /// farther than sqrt(max_distance_sq) [m]).
+  /// farther than sqrt(max_distance_sq) [m]); among equally distant points the first in leaf
+  /// order, so the answer does not depend on the search order.
   void knn(const Eigen::Vector3f& query, int k, float max_distance_sq, std::vector<int>* indices,
            std::vector<float>* distances_sq) const;
   /// Every point within `radius` [m] of `query` (unordered).
   void radius(const Eigen::Vector3f& query, float radius, std::vector<int>* indices) const;
+
+  /// A piece of the tree for parallel walks: node `node` and its box [m].
+  struct Subtree {
+    std::int32_t node = 0;
+    Eigen::Vector3f lo = Eigen::Vector3f::Zero();
+    Eigen::Vector3f hi = Eigen::Vector3f::Zero();
+  };
+  /// Disjoint subtrees of at most `max_points` points each (or leaves), in walk order; together
+  /// they hold every point. Empty for an empty tree.
+  std::vector<Subtree> subtrees(std::int32_t max_points) const;
+  /// walk() restricted to one subtree.
+  template <typename Visit>
+  void walk(const Subtree& subtree, const Visit& visit) const {
+    walkRecursive(subtree.node, subtree.lo, subtree.hi, visit);
+  }
 
   /// Depth-first walk: `visit(lo, hi, begin, end)` receives each node's box [m] (bounds from the
   /// split planes, not tight) and its points [begin, end) in leaf order, and returns true to
@@ -59,12 +79,21 @@ class KdTree {
     std::int32_t dim;    // split axis 0..2
   };
 
-  std::int32_t buildRecursive(std::vector<std::int32_t>* order, std::int32_t begin,
-                              std::int32_t end, const std::vector<Eigen::Vector3f>& points);
-  void nearestRecursive(std::int32_t node, const Eigen::Vector3f& q, float* best_d2,
-                        std::int32_t* best) const;
-  void knnRecursive(std::int32_t node, const Eigen::Vector3f& q, int k, float* worst_d2,
-                    std::vector<std::pair<float, std::int32_t>>* heap) const;
+  struct KnnResult;  // the k best (distance, leaf) so far, sorted
+
+  // Builds the subtree of points (*order)[begin, end) into `nodes` (its root at nodes->size());
+  // below `task_depth` > 0 the two children are built as parallel tasks into their own vectors.
+  static std::int32_t buildRecursive(std::vector<Node>* nodes, std::vector<std::int32_t>* order,
+                                     std::int32_t begin, std::int32_t end,
+                                     const std::vector<Eigen::Vector3f>& points, int leaf_size,
+                                     int task_depth);
+  void subtreesRecursive(std::int32_t id, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi,
+                         std::int32_t max_points, std::vector<Subtree>* out) const;
+  // `offsets` [m] per axis from the query to the node's box, `box_d2` [m^2] their squared sum.
+  void nearestRecursive(std::int32_t node, const Eigen::Vector3f& q, Eigen::Vector3f* offsets,
+                        float box_d2, float* best_d2, std::int32_t* best) const;
+  void knnRecursive(std::int32_t node, const Eigen::Vector3f& q, Eigen::Vector3f* offsets,
+                    float box_d2, KnnResult* result) const;
   void radiusRecursive(std::int32_t node, const Eigen::Vector3f& q, float r2,
                        std::vector<int>* out) const;
 

@@ -29,6 +29,7 @@ struct MapFilterParams {
   int normal_knn = 20;               // [-] neighbours of a map point used for its PCA normal
   double normal_max_radius_m = 1.0;  // [m] neighbours farther than this are not used
   int kdtree_leaf_size = 12;         // [-] points per k-d tree leaf
+  int threads = 0;                   // [-] normals and k-d tree build (the top-level `threads`)
 };
 
 /// Matching, outlier rejection, minimisation and checkers of the ICP chain.
@@ -66,6 +67,7 @@ struct IcpParams {
                                               //     bound on the solution's distance from the
                                               //     prior (3.09: p = 0.999)
   int min_correspondences = 50;               // [-] fewer kept pairs is a rejection
+  int threads = 0;                            // [-] correspondence search (the top-level `threads`)
 };
 
 /// How the evidence of a sweep moves P(dynamic) (dynamic.rule).
@@ -96,6 +98,7 @@ struct DynamicParams {
   bool use_no_return_rays = true;   // beams without return (Sweep::no_return_*) count as readings
                                     //     beyond every map point along them (seen through)
   double no_return_range_m = 20.0;  // [m] how far along a ray without return that holds
+  int threads = 0;                  // [-] the update's search (the top-level `threads`)
 };
 
 /// Map bookkeeping.
@@ -164,6 +167,9 @@ struct RelocalizationParams {
 };
 
 struct MapMaintenanceParams {
+  /// [-] threads of the parallel stages (0: all cores), copied into map_filters, icp and dynamic
+  ///     by readParams; every result is the same for any count
+  int threads = 0;
   ReadingFilterParams reading_filters;
   MapFilterParams map_filters;
   IcpParams icp;

@@ -118,6 +118,8 @@ class PointMap {
   std::size_t memoryBytes() const;
 
  private:
+  // Normals of the points [first, size()), only those still undefined when `only_missing`.
+  void computeNormals(std::size_t first, bool only_missing);
   void computeNormal(std::size_t i, std::vector<int>* scratch_idx, std::vector<float>* scratch_d2);
 
   MapParams params_;
