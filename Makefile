@@ -3,6 +3,8 @@
 #   make check  the whole suite as CI runs it: make test, then the unit tests under ASan + UBSan
 #   make test   install what is missing, build, lint, run every test (non-zero exit on any failure)
 #   make bench  build and print the benchmark figures
+#   make bench-peers  the stack against small_gicp, kiss-icp and laser_geometry on the same clouds
+#               and scans: one table of time ratios -> build/bench/peers.md (peers from PyPI/Debian)
 #   make sanitize / make fuzz  core unit tests under ASan+UBSan / libFuzzer targets (fuzz/)
 #   make soak   SOAK_HOURS (default 2) simulated hours through the headless pipeline, memory sampled
 #   make seeds  the shore map on many seeds and chains, scored against the scene truth -> results/seeds
@@ -23,7 +25,7 @@ CATKIN_ARGS := --source $(ROOT) --build $(BUILD) -DCATKIN_DEVEL_PREFIX=$(DEVEL) 
 # setup.bash reads unset variables, so -u is off while it runs.
 WITH_ENV := set +u && source $(DEVEL)/setup.bash &&
 
-.PHONY: all deps build lint test check demo bench soak seeds sanitize fuzz format clean
+.PHONY: all deps build lint test check demo bench bench-peers soak seeds sanitize fuzz format clean
 
 all: build
 
@@ -50,6 +52,12 @@ demo: build
 
 bench: build
 	$(WITH_ENV) $(ROOT)/tools/run_benchmarks.sh
+
+# Peers installed into build/peers-venv (pinned small_gicp, kiss-icp); rounds interleave the stack
+# and the peers, so only the ratios within one run count (BENCH_PEERS_ARGS=--rounds N).
+BENCH_PEERS_ARGS ?=
+bench-peers: build
+	$(WITH_ENV) $(ROOT)/tools/bench_peers.sh $(BENCH_PEERS_ARGS)
 
 # SEEDS_ARGS=--quick: two seeds and one chain only.
 SEEDS_ARGS ?=

@@ -67,6 +67,27 @@ target_include_directories(bench_${PROJECT_NAME}_pipeline PRIVATE test src/ros)
 target_link_libraries(bench_${PROJECT_NAME}_pipeline ${PROJECT_NAME}_ros ${catkin_LIBRARIES}
   benchmark::benchmark)
 
+# The peer of the assembler benchmark: ROS's laser_geometry (LaserProjection with a tf2 buffer) on
+# the same scans, for tools/bench_peers.py (make bench-peers). Built only where laser_geometry is
+# installed: Debian's liblaser-geometry-dev ships catkin's CMake config of it under
+# /usr/lib/<arch>/cmake/laser_geometry, Noetic's ros-noetic-laser-geometry under /opt/ros/noetic.
+find_package(laser_geometry QUIET)
+if(laser_geometry_FOUND)
+  add_executable(bench_${PROJECT_NAME}_laser_geometry_peer bench/bench_laser_geometry_peer.cpp)
+  set_target_properties(bench_${PROJECT_NAME}_laser_geometry_peer PROPERTIES
+    OUTPUT_NAME bench_laser_geometry_peer)
+  target_include_directories(bench_${PROJECT_NAME}_laser_geometry_peer PRIVATE test)
+  target_include_directories(bench_${PROJECT_NAME}_laser_geometry_peer SYSTEM PRIVATE
+    ${laser_geometry_INCLUDE_DIRS})
+  target_link_libraries(bench_${PROJECT_NAME}_laser_geometry_peer ${PROJECT_NAME}_core
+    ${laser_geometry_LIBRARIES} ${catkin_LIBRARIES} benchmark::benchmark)
+  install(TARGETS bench_${PROJECT_NAME}_laser_geometry_peer
+    RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+else()
+  message(STATUS "${PROJECT_NAME}: laser_geometry not found: its peer benchmark "
+    "(bench_laser_geometry_peer, make bench-peers) is not built")
+endif()
+
 catkin_install_python(PROGRAMS scripts/plot_pole_experiment.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 

@@ -28,6 +28,8 @@
   <depend>tf2_msgs</depend>
   <depend>tf2_ros</depend>
   <build_depend>benchmark</build_depend>
+  <!-- optional: the peer benchmark bench_laser_geometry_peer (make bench-peers) -->
+  <build_depend>laser_geometry</build_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <test_depend>asv_simulation</test_depend>

@@ -1,6 +1,9 @@
 // Time per 1081-beam scan with per-beam encoder and pose interpolation (target <= 50 us;
-// laser_geometry + tf2 needs 110-120 us while looking up only two poses). Run:
-// bench_laser_assembler
+// laser_geometry + tf2 needs 110-120 us while looking up only two poses). The simulated scans
+// hit the wall and the pole with ~400 of their 1081 beams within range (counter points_per_scan;
+// the others see nothing: rays without return). bench_laser_geometry_peer runs laser_geometry on
+// the same scans (tools/bench_peers.py compares the two). Run: bench_laser_assembler
+#include <algorithm>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -13,11 +16,13 @@ namespace {
 using asv_laser_assembler::LaserAssembler;
 namespace test = asv_laser_assembler::test;
 
-// Pose samples every 2.5 ms (what the nodelet samples from TF) and encoder at 100 Hz.
-void BM_AssembleScan1081(benchmark::State& state) {
+// Pose samples every 2.5 ms (what the nodelet samples from TF) and encoder at 100 Hz; with or
+// without the beams without return kept as free-space rays (scan.no_return_rays).
+void assembleScans(benchmark::State& state, bool no_return_rays) {
   test::Simulator sim;
   asv_laser_assembler::AssemblerConfig config = sim.calibration;
   config.min_sweep_points = 1;
+  config.no_return_rays = no_return_rays;
   const int num_scans = 400;  // 10 s of scans, replayed over and over
   std::vector<test::SimulatedScan> scans;
   for (int k = 0; k < num_scans; ++k) scans.push_back(sim.scan(k * sim.scan_period));
@@ -34,7 +39,7 @@ void BM_AssembleScan1081(benchmark::State& state) {
   };
   feed(-0.05, num_scans * sim.scan_period + 0.05);
   int k = 0;
-  std::size_t points = 0;
+  std::size_t points = 0, rays = 0;
   for (auto _ : state) {
     asv_laser_assembler::ScanView view =
         scans[k].view(sim.angle_min, sim.angle_increment, sim.time_increment);
@@ -43,6 +48,7 @@ void BM_AssembleScan1081(benchmark::State& state) {
     if (++k == num_scans) {
       state.PauseTiming();
       points += assembler.counters().points_assembled;
+      rays += assembler.counters().beams_no_return;
       assembler = LaserAssembler(config);
       k = 0;
       offset += num_scans * sim.scan_period + 1.0;
@@ -55,10 +61,26 @@ void BM_AssembleScan1081(benchmark::State& state) {
       state.ResumeTiming();
     }
   }
+  points += assembler.counters().points_assembled;
+  rays += assembler.counters().beams_no_return;
+  const double scans_done = std::max(1.0, static_cast<double>(state.iterations()));
   state.counters["beams_per_scan"] = sim.num_beams;
+  state.counters["points_per_scan"] = static_cast<double>(points) / scans_done;
+  state.counters["no_return_rays_per_scan"] = static_cast<double>(rays) / scans_done;
   state.SetItemsProcessed(state.iterations() * sim.num_beams);
 }
+
+void BM_AssembleScan1081(benchmark::State& state) {
+  assembleScans(state, true);
+}
 BENCHMARK(BM_AssembleScan1081)->Unit(benchmark::kMicrosecond);
+
+// The same without the rays without return (scan.no_return_rays false): the cloud alone, what
+// laser_geometry produces.
+void BM_AssembleScan1081WithoutRays(benchmark::State& state) {
+  assembleScans(state, false);
+}
+BENCHMARK(BM_AssembleScan1081WithoutRays)->Unit(benchmark::kMicrosecond);
 
 // For scale: the same per-beam model evaluated the straightforward way (buffer lookups, Eigen
 // slerp, AngleAxis and four Isometry3d products per beam), which the recurrence replaces.
