@@ -6,9 +6,9 @@ find_package(catkin REQUIRED COMPONENTS
   tf2 tf2_eigen tf2_ros)
 find_package(Eigen3 REQUIRED)
 find_package(benchmark REQUIRED)
-# Registration, normals, the k-d tree build and the P(dynamic) update run on all cores (the
-# compiler's OpenMP runtime: gcc's libgomp, no package of its own).
-find_package(OpenMP REQUIRED)
+# Registration, normals, the k-d tree build and the P(dynamic) update run on all cores
+# (src/parallel.cpp: a pool of std::threads).
+find_package(Threads REQUIRED)
 
 add_service_files(FILES
   CorrectPose.srv
@@ -37,13 +37,14 @@ add_library(${PROJECT_NAME}_core
   src/kd_tree.cpp
   src/map_io.cpp
   src/map_maintainer.cpp
+  src/parallel.cpp
   src/params.cpp
   src/point_filters.cpp
   src/point_map.cpp
   src/session_pose_graph.cpp
   src/text_cloud_io.cpp
 )
-target_link_libraries(${PROJECT_NAME}_core ${asv_common_LIBRARIES} OpenMP::OpenMP_CXX)
+target_link_libraries(${PROJECT_NAME}_core ${asv_common_LIBRARIES} Threads::Threads)
 
 # --- ROS wrappers --------------------------------------------------------------------------------
 # PointCloud2 <-> core types, exported for the headless bag processor.

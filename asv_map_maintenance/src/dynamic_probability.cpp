@@ -7,6 +7,7 @@
 #include <xmmintrin.h>
 #endif
 #include <limits>
+#include <memory>
 
 #include "parallel.h"
 
@@ -857,47 +858,44 @@ DynamicUpdateStats DynamicProbabilityUpdater::updateImpl(const Sweep& sweep, Poi
     const float cutoff = c.max_range_m * (1.f + eps_a) + eps_d + c.origin_spread_m;
     const float cutoff2 = std::min(range2, cutoff * cutoff);
     const float cutoff_m = std::sqrt(cutoff2);
-    std::int32_t chunk_first = touched_first, chunk_last = touched_last;
-#pragma omp parallel num_threads(workers) if (workers > 1 && n_pieces > 1) \
-    reduction(min                                                          \
-              : chunk_first) reduction(max                                 \
-                                       : chunk_last)
-    {
-      ChunkSearch search(shared, c, cutoff2);
-#pragma omp for schedule(dynamic, 1)
-      for (std::int32_t piece = 0; piece < n_pieces; ++piece) {
-        if (!use_tree) {
-          for (const std::int32_t m : candidates_) search.add(m, pos[m]);
-        } else if (piece < static_cast<std::int32_t>(pieces.size())) {
-          // The map's k-d tree: subtrees whose bounding ball no ray of the chunk can reach are
-          // skipped.
-          tree.walk(pieces[piece], [&](const Eigen::Vector3f& lo, const Eigen::Vector3f& hi,
-                                       std::int32_t begin, std::int32_t end) {
-            const Eigen::Vector3f center = 0.5f * (lo + hi);
-            const float radius_m = 0.5f * (hi - lo).norm();
-            if (!chunkMayReach(c, center, radius_m, cutoff_m, bin, row_cols, row_cos_min, rowOf))
-              return false;
-            if (end - begin > kWalkNodePoints) return true;
-            for (std::int32_t k = begin; k < end; ++k)
-              search.add(tree.originalIndex(k), tree.leafPoint(k));
-            search.flush();
+    std::vector<std::unique_ptr<ChunkSearch>> searches;  // one per worker
+    for (int w = 0; w < workers; ++w) searches.emplace_back(new ChunkSearch(shared, c, cutoff2));
+    const auto searchPiece = [&](std::int32_t piece, ChunkSearch* search) {
+      if (!use_tree) {
+        for (const std::int32_t m : candidates_) search->add(m, pos[m]);
+      } else if (piece < static_cast<std::int32_t>(pieces.size())) {
+        // The map's k-d tree: subtrees whose bounding ball no ray of the chunk can reach are
+        // skipped.
+        tree.walk(pieces[piece], [&](const Eigen::Vector3f& lo, const Eigen::Vector3f& hi,
+                                     std::int32_t begin, std::int32_t end) {
+          const Eigen::Vector3f center = 0.5f * (lo + hi);
+          const float radius_m = 0.5f * (hi - lo).norm();
+          if (!chunkMayReach(c, center, radius_m, cutoff_m, bin, row_cols, row_cos_min, rowOf))
             return false;
-          });
-        } else {
-          // Points added since the last tree build.
-          const std::int32_t block = piece - static_cast<std::int32_t>(pieces.size());
-          const std::int32_t first = n_tree + block * kParallelPiecePoints;
-          const std::int32_t last =
-              std::min(static_cast<std::int32_t>(n_map), first + kParallelPiecePoints);
-          for (std::int32_t m = first; m < last; ++m) search.add(m, pos[m]);
-        }
-        search.flush();
+          if (end - begin > kWalkNodePoints) return true;
+          for (std::int32_t k = begin; k < end; ++k)
+            search->add(tree.originalIndex(k), tree.leafPoint(k));
+          search->flush();
+          return false;
+        });
+      } else {
+        // Points added since the last tree build.
+        const std::int32_t block = piece - static_cast<std::int32_t>(pieces.size());
+        const std::int32_t first = n_tree + block * kParallelPiecePoints;
+        const std::int32_t last =
+            std::min(static_cast<std::int32_t>(n_map), first + kParallelPiecePoints);
+        for (std::int32_t m = first; m < last; ++m) search->add(m, pos[m]);
       }
-      chunk_first = std::min(chunk_first, search.touchedFirst());
-      chunk_last = std::max(chunk_last, search.touchedLast());
+      search->flush();
+    };
+    parallelFor(n_pieces, 1, workers, [&](std::int64_t begin, std::int64_t end, int worker) {
+      for (std::int64_t piece = begin; piece < end; ++piece)
+        searchPiece(static_cast<std::int32_t>(piece), searches[worker].get());
+    });
+    for (const auto& search : searches) {
+      touched_first = std::min(touched_first, search->touchedFirst());
+      touched_last = std::max(touched_last, search->touchedLast());
     }
-    touched_first = chunk_first;
-    touched_last = chunk_last;
   }
   auto& p_dyn = map->pDynamicMutable();
   auto& observations = map->observationsMutable();
@@ -906,13 +904,11 @@ DynamicUpdateStats DynamicProbabilityUpdater::updateImpl(const Sweep& sweep, Poi
   const auto& normals = map->normals();
   const bool has_times = !sweep.time_offsets_s.empty();
   // Each map point's update reads and writes only its own entries; the counts are integer sums.
-  std::size_t matched = 0, occluded = 0, updated = 0, latched = 0, confirmed = 0;
-#pragma omp parallel for num_threads(workers) if (workers > 1) schedule(static, 4096) \
-    reduction(+ : matched, occluded, updated, latched, confirmed)
-  for (std::int32_t m = touched_first; m <= touched_last; ++m) {
+  std::vector<DynamicUpdateStats> counts(static_cast<std::size_t>(workers));
+  const auto updatePoint = [&](std::int32_t m, DynamicUpdateStats* count) {
     const std::int32_t j = best_reading_[m];
-    if (j < 0 || best_cos_[m] < cos_max_angle) continue;
-    ++matched;
+    if (j < 0 || best_cos_[m] < cos_max_angle) return;
+    ++count->matched;
     const Eigen::Vector3f& o = sweep.origins[j];
     const Eigen::Vector3f read_rel = sweep.points[j] - o;
     const Eigen::Vector3f map_rel = pos[m] - o;
@@ -920,36 +916,45 @@ DynamicUpdateStats DynamicProbabilityUpdater::updateImpl(const Sweep& sweep, Poi
     const float map_range = map_rel.norm();
     // Most matched points of a sweep lie behind its readings: decided before the angle is needed.
     if (occludedByReading(p_, read_range, map_range)) {
-      ++occluded;
-      continue;
+      ++count->occluded;
+      return;
     }
     const float angle = std::acos(std::min(1.f, best_cos_[m]));
     const PairEvidence e = pairEvidence(p_, read_range, map_range, (read_rel - map_rel).norm(),
                                         map_rel, angle, normals[m]);
     if (!e.observed) {
-      ++occluded;
-      continue;
+      ++count->occluded;
+      return;
     }
-    ++updated;
+    ++count->updated;
     PointEvidence& record = evidence[m];
     addPersistenceObservation(e.weight * e.on_point, e.weight * e.seen_through, &record);
     if (p_.rule == DynamicRule::kPomerleau2014) {
-      if (p_dyn[m] >= static_cast<float>(p_.max_dynamic)) ++latched;
+      if (p_dyn[m] >= static_cast<float>(p_.max_dynamic)) ++count->latched;
       p_dyn[m] = pomerleauUpdate(p_, p_dyn[m], e);
     } else {
       p_dyn[m] = static_cast<float>(persistenceDynamicProbability(p_, map->params(), record));
     }
     if (e.confirmed) {
-      ++confirmed;
+      ++count->confirmed;
       ++observations[m];
       last_seen[m] = sweep.stamp_s + (has_times ? sweep.time_offsets_s[j] : 0.f);
     }
+  };
+  if (touched_first <= touched_last) {
+    parallelFor(touched_last - touched_first + 1, 2048, workers,
+                [&](std::int64_t begin, std::int64_t end, int worker) {
+                  for (std::int64_t k = begin; k < end; ++k)
+                    updatePoint(touched_first + static_cast<std::int32_t>(k), &counts[worker]);
+                });
   }
-  stats.matched += matched;
-  stats.occluded += occluded;
-  stats.updated += updated;
-  stats.latched += latched;
-  stats.confirmed += confirmed;
+  for (const DynamicUpdateStats& count : counts) {
+    stats.matched += count.matched;
+    stats.occluded += count.occluded;
+    stats.updated += count.updated;
+    stats.latched += count.latched;
+    stats.confirmed += count.confirmed;
+  }
   if (touched_first <= touched_last) {
     std::fill(best_cos_.begin() + touched_first, best_cos_.begin() + touched_last + 1, -2.f);
     std::fill(best_reading_.begin() + touched_first, best_reading_.begin() + touched_last + 1, -1);

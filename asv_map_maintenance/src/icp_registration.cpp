@@ -230,12 +230,13 @@ RegistrationResult IcpRegistration::registerPoints(const std::vector<Eigen::Vect
     // are then gathered in reading order, so any thread count gives the same pairs.
     const std::int64_t n_searched =
         static_cast<std::int64_t>((reading.size() + stride - 1) / stride);
-#pragma omp parallel for num_threads(workers) if (workers > 1) schedule(static)
-    for (std::int64_t s = 0; s < n_searched; ++s) {
-      const std::size_t i = static_cast<std::size_t>(s) * stride;
-      moved[i] = R * reading[i] + t;
-      hints[i] = tree.nearestLeaf(moved[i], search_d2, hints[i], &nearest_d2[i]);
-    }
+    parallelFor(n_searched, 512, workers, [&](std::int64_t begin, std::int64_t end, int) {
+      for (std::int64_t s = begin; s < end; ++s) {
+        const std::size_t i = static_cast<std::size_t>(s) * stride;
+        moved[i] = R * reading[i] + t;
+        hints[i] = tree.nearestLeaf(moved[i], search_d2, hints[i], &nearest_d2[i]);
+      }
+    });
     pairs.clear();
     std::size_t overlap = 0;
     for (std::size_t i = 0; i < reading.size(); i += stride) {

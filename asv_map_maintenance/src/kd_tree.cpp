@@ -26,35 +26,78 @@ void KdTree::build(const std::vector<Eigen::Vector3f>& points, int leaf_size, in
   std::iota(order.begin(), order.end(), 0);
   nodes_.reserve(2 * points.size() / static_cast<std::size_t>(leaf_size_) + 2);
   const int workers = workerThreads(threads);
-  // 2^4 tasks keep two to eight cores busy; the levels above them are a small share of the work.
-  const int task_depth = workers > 1 ? 4 : 0;
   const std::int32_t n = static_cast<std::int32_t>(order.size());
-#pragma omp parallel num_threads(workers) if (workers > 1)
-#pragma omp single
-  buildRecursive(&nodes_, &order, 0, n, points, leaf_size_, task_depth);
+  if (workers <= 1) {
+    buildRecursive(&nodes_, &order, 0, n, points, leaf_size_, 0, nullptr);
+  } else {
+    buildInParallel(&order, points, workers);
+  }
   leaf_points_.resize(order.size());
-#pragma omp parallel for num_threads(workers) if (workers > 1) schedule(static)
-  for (std::int32_t i = 0; i < n; ++i) leaf_points_[i] = points[order[i]];
+  parallelFor(n, 1 << 16, workers, [&](std::int64_t begin, std::int64_t end, int) {
+    for (std::int64_t i = begin; i < end; ++i) leaf_points_[i] = points[order[i]];
+  });
   original_index_ = std::move(order);
 }
 
 namespace {
-// Appends the nodes of a subtree built on its own (root at index 0) after those of `nodes`.
-template <typename Node>
-void appendSubtree(const std::vector<Node>& subtree, std::vector<Node>* nodes) {
-  const std::int32_t offset = static_cast<std::int32_t>(nodes->size());
-  for (Node node : subtree) {
-    if (node.right >= 0) node.right += offset;
-    nodes->push_back(node);
-  }
-}
+// Marks a node that stands for a subtree built apart (index k: right = -2 - k).
+constexpr std::int32_t kFirstSubtreeMark = -2;
 }  // namespace
+
+void KdTree::buildInParallel(std::vector<std::int32_t>* order,
+                             const std::vector<Eigen::Vector3f>& points, int workers) {
+  // The top levels serially (each split sorts its whole range: a few of the ~17 levels of a 1M
+  // map), the 2^kTaskDepth subtrees below them in parallel into their own node vectors, then
+  // spliced in the serial build's order (each left subtree right after its parent): the same
+  // tree as the serial build for any thread count.
+  constexpr int kTaskDepth = 4;
+  std::vector<Node> top;
+  std::vector<std::pair<std::int32_t, std::int32_t>> ranges;
+  buildRecursive(&top, order, 0, static_cast<std::int32_t>(order->size()), points, leaf_size_,
+                 kTaskDepth, &ranges);
+  std::vector<std::vector<Node>> subtrees(ranges.size());
+  parallelFor(static_cast<std::int64_t>(ranges.size()), 1, workers,
+              [&](std::int64_t begin, std::int64_t end, int) {
+                for (std::int64_t k = begin; k < end; ++k) {
+                  buildRecursive(&subtrees[k], order, ranges[k].first, ranges[k].second, points,
+                                 leaf_size_, 0, nullptr);
+                }
+              });
+  spliceRecursive(top, 0, subtrees);
+}
+
+std::int32_t KdTree::spliceRecursive(const std::vector<Node>& top, std::int32_t top_id,
+                                     const std::vector<std::vector<Node>>& subtrees) {
+  const Node& node = top[top_id];
+  const std::int32_t id = static_cast<std::int32_t>(nodes_.size());
+  if (node.right <= kFirstSubtreeMark) {
+    const std::vector<Node>& subtree = subtrees[kFirstSubtreeMark - node.right];
+    for (Node copied : subtree) {
+      if (copied.right >= 0) copied.right += id;
+      nodes_.push_back(copied);
+    }
+    return id;
+  }
+  nodes_.push_back(node);
+  if (node.right < 0) return id;  // a leaf of the top levels
+  spliceRecursive(top, top_id + 1, subtrees);
+  const std::int32_t right = spliceRecursive(top, node.right, subtrees);
+  nodes_[id].right = right;
+  return id;
+}
 
 std::int32_t KdTree::buildRecursive(std::vector<Node>* nodes, std::vector<std::int32_t>* order,
                                     std::int32_t begin, std::int32_t end,
                                     const std::vector<Eigen::Vector3f>& points, int leaf_size,
-                                    int task_depth) {
+                                    int depth_left,
+                                    std::vector<std::pair<std::int32_t, std::int32_t>>* ranges) {
   const std::int32_t id = static_cast<std::int32_t>(nodes->size());
+  if (ranges && depth_left == 0) {
+    nodes->push_back(
+        Node{0.f, begin, end, kFirstSubtreeMark - static_cast<std::int32_t>(ranges->size()), 0});
+    ranges->emplace_back(begin, end);
+    return id;
+  }
   nodes->push_back(Node{0.f, begin, end, -1, 0});
   if (end - begin <= leaf_size) return id;
   Eigen::Vector3f lo = points[(*order)[begin]];
@@ -70,24 +113,9 @@ std::int32_t KdTree::buildRecursive(std::vector<Node>* nodes, std::vector<std::i
   std::nth_element(order->begin() + begin, order->begin() + mid, order->begin() + end,
                    [&](std::int32_t a, std::int32_t b) { return points[a][dim] < points[b][dim]; });
   const float split = points[(*order)[mid]][dim];
-  std::int32_t right = -1;
-  if (task_depth > 0) {
-    // The children sort disjoint ranges of `order` into their own node vectors, appended in the
-    // serial build's order (left subtree right after its parent): the same tree for any thread
-    // count.
-    std::vector<Node> left_nodes, right_nodes;
-#pragma omp task default(shared)
-    buildRecursive(&left_nodes, order, begin, mid, points, leaf_size, task_depth - 1);
-#pragma omp task default(shared)
-    buildRecursive(&right_nodes, order, mid, end, points, leaf_size, task_depth - 1);
-#pragma omp taskwait
-    appendSubtree(left_nodes, nodes);
-    right = static_cast<std::int32_t>(nodes->size());
-    appendSubtree(right_nodes, nodes);
-  } else {
-    buildRecursive(nodes, order, begin, mid, points, leaf_size, 0);
-    right = buildRecursive(nodes, order, mid, end, points, leaf_size, 0);
-  }
+  buildRecursive(nodes, order, begin, mid, points, leaf_size, depth_left - 1, ranges);
+  const std::int32_t right =
+      buildRecursive(nodes, order, mid, end, points, leaf_size, depth_left - 1, ranges);
   Node& node = (*nodes)[id];
   node.split = split;
   node.dim = dim;

@@ -72,11 +72,12 @@ AddPointsResult PointMap::addPoints(const std::vector<Eigen::Vector3f>& points, 
   const std::int64_t n = static_cast<std::int64_t>(points.size());
   std::vector<char> near_indexed(points.size());
   const int workers = workerThreads(filter_params_.threads);
-#pragma omp parallel for num_threads(workers) if (workers > 1 && n > 1024) schedule(static)
-  for (std::int64_t i = 0; i < n; ++i) {
-    float d2 = 0.f;
-    near_indexed[i] = tree_.nearest(points[i], d * d, &d2) >= 0;
-  }
+  parallelFor(n, 1024, workers, [&](std::int64_t begin, std::int64_t end, int) {
+    for (std::int64_t i = begin; i < end; ++i) {
+      float d2 = 0.f;
+      near_indexed[i] = tree_.nearest(points[i], d * d, &d2) >= 0;
+    }
+  });
   for (std::size_t i = 0; i < points.size(); ++i) {
     const Eigen::Vector3f& p = points[i];
     if (near_indexed[i] || !pending_voxels_.insert(voxelKey(p, inv_voxel)).second) {
@@ -124,16 +125,16 @@ void PointMap::computeNormals(std::size_t first, bool only_missing) {
   // Each normal depends only on the tree: any thread count gives the same normals.
   const std::int64_t n = static_cast<std::int64_t>(positions_.size());
   const int workers = workerThreads(filter_params_.threads);
-#pragma omp parallel num_threads(workers) if (workers > 1 && \
-                                              n - static_cast <std::int64_t>(first) > 1024)
-  {
-    std::vector<int> idx;
-    std::vector<float> d2;
-#pragma omp for schedule(dynamic, 512)
-    for (std::int64_t i = static_cast<std::int64_t>(first); i < n; ++i) {
-      if (!only_missing || !normals_[i].allFinite()) computeNormal(i, &idx, &d2);
-    }
-  }
+  std::vector<std::vector<int>> idx(static_cast<std::size_t>(workers));
+  std::vector<std::vector<float>> d2(static_cast<std::size_t>(workers));
+  parallelFor(n - static_cast<std::int64_t>(first), 512, workers,
+              [&](std::int64_t begin, std::int64_t end, int worker) {
+                for (std::int64_t i = begin + static_cast<std::int64_t>(first);
+                     i < end + static_cast<std::int64_t>(first); ++i) {
+                  if (!only_missing || !normals_[i].allFinite())
+                    computeNormal(i, &idx[worker], &d2[worker]);
+                }
+              });
 }
 
 void PointMap::computeNormal(std::size_t i, std::vector<int>* idx, std::vector<float>* d2) {

@@ -3,15 +3,16 @@
 // The map keeps one of these between registrations and rebuilds it only when enough points were
 // added, so that a sweep's nearest-neighbour queries never pay for a build. Points are copied in
 // leaf order so that a leaf scan touches contiguous memory. Searches prune by the distance to a
-// node's box (accumulated per axis), not only to its split plane. The build runs its top levels
-// as parallel tasks; the tree (its nodes, their order, every answer) is the same for any number
-// of threads.
+// node's box (accumulated per axis), not only to its split plane. The build makes its lower
+// levels' subtrees in parallel; the tree (its nodes, their order, every answer) is the same for
+// any number of threads.
 #pragma once
 
 #include <Eigen/Core>
 
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace asv_map_maintenance {
@@ -81,12 +82,19 @@ class KdTree {
 
   struct KnnResult;  // the k best (distance, leaf) so far, sorted
 
-  // Builds the subtree of points (*order)[begin, end) into `nodes` (its root at nodes->size());
-  // below `task_depth` > 0 the two children are built as parallel tasks into their own vectors.
+  // Builds the subtree of points (*order)[begin, end) into `nodes` (its root at nodes->size()).
+  // With `ranges`, the nodes `depth_left` levels down are not built: each becomes a mark for the
+  // subtree of its range, appended to `ranges` (buildInParallel builds them).
   static std::int32_t buildRecursive(std::vector<Node>* nodes, std::vector<std::int32_t>* order,
                                      std::int32_t begin, std::int32_t end,
                                      const std::vector<Eigen::Vector3f>& points, int leaf_size,
-                                     int task_depth);
+                                     int depth_left,
+                                     std::vector<std::pair<std::int32_t, std::int32_t>>* ranges);
+  void buildInParallel(std::vector<std::int32_t>* order, const std::vector<Eigen::Vector3f>& points,
+                       int workers);
+  // Appends the top levels' node `top_id` to nodes_, its marked subtrees replaced by theirs.
+  std::int32_t spliceRecursive(const std::vector<Node>& top, std::int32_t top_id,
+                               const std::vector<std::vector<Node>>& subtrees);
   void subtreesRecursive(std::int32_t id, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi,
                          std::int32_t max_points, std::vector<Subtree>* out) const;
   // `offsets` [m] per axis from the query to the node's box, `box_d2` [m^2] their squared sum.
