@@ -91,7 +91,8 @@ endif()
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
-  foreach(_test test_jacobians test_filters test_frontend test_frames_geodesy test_map_fixes)
+  foreach(_test test_jacobians test_filters test_frontend test_frames_geodesy test_map_fixes
+      test_model_propagation)
     catkin_add_gtest(${_test} test/${_test}.cpp)
     target_link_libraries(${_test} ${PROJECT_NAME}_core ${GTEST_MAIN_LIBRARIES})
     asv_sanitized_gtest(${_test})

@@ -98,14 +98,16 @@ Mb3dFilter::StateVector Mb3dFilter::derivative(const StateVector& x, const Vecto
   return xdot;
 }
 
-Mb3dFilter::Covariance Mb3dFilter::derivativeJacobian(const StateVector& x,
-                                                      const BoatModelParams& m) {
+Estimator::ModelJacobian<Mb3dFilter::kCoreDim> Mb3dFilter::modelJacobian(const StateVector& x,
+                                                                         const BoatModelParams& m) {
   const double roll = x(kEuler), pitch = x(kEuler + 1), yaw = x(kEuler + 2);
   const Vector3d v = x.segment<3>(kLinVel);
   const Vector3d w = x.segment<3>(kAngVel);
   const Matrix3d inertia = m.inertia_kgm2.asDiagonal();
   const Matrix3d inertia_inv = m.inertia_kgm2.cwiseInverse().asDiagonal();
-  Covariance a = Covariance::Zero();
+  ModelJacobian<kCoreDim> jac;
+  CoreMatrix& a = jac.core_wrt_core;  // the core starts at state 0: same indices as the state
+  a.setZero();
   a.block<3, 3>(kPos, kEuler) = rotatedVectorEulerJacobian(roll, pitch, yaw, v);
   a.block<3, 3>(kPos, kLinVel) = rotationFromEuler(roll, pitch, yaw);
   a.block<3, 3>(kEuler, kEuler) = eulerRateEulerJacobian(roll, pitch, w);
@@ -114,20 +116,32 @@ Mb3dFilter::Covariance Mb3dFilter::derivativeJacobian(const StateVector& x,
   const Vector3d environment_ned(x(kEnvForce), x(kEnvForce + 1), 0.0);
   a.block<3, 3>(kLinVel, kEuler) =
       inverseRotatedVectorEulerJacobian(roll, pitch, yaw, environment_ned) / m.mass_kg;
-  a.block<3, 2>(kLinVel, kEnvForce) =
+  // d(nu_1_dot)/d(b_e, dD): columns b_e north, east, then dD_x, dD_y.
+  Eigen::Matrix<double, 3, 4>& a_model_error = jac.velocity_wrt_model_error;
+  a_model_error.setZero();
+  a_model_error.leftCols<2>() =
       rotationFromEuler(roll, pitch, yaw).transpose().leftCols<2>() / m.mass_kg;
   // d(-w x v)/dv = -[w]x, d(-w x v)/dw = [v]x.
   const Vector3d linear_damping =
       m.damping.head<3>() + Vector3d(x(kDampingError), x(kDampingError + 1), 0.0);
   a.block<3, 3>(kLinVel, kLinVel) = -skew(w) - Matrix3d(linear_damping.asDiagonal()) / m.mass_kg;
-  a(kLinVel, kDampingError) = -v.x() / m.mass_kg;
-  a(kLinVel + 1, kDampingError + 1) = -v.y() / m.mass_kg;
+  a_model_error(0, 2) = -v.x() / m.mass_kg;
+  a_model_error(1, 3) = -v.y() / m.mass_kg;
   a.block<3, 3>(kLinVel, kAngVel) = skew(v);
   a(kAngVel, kEuler) = -m.restoring_roll / m.inertia_kgm2.x();
   a(kAngVel + 1, kEuler + 1) = -m.restoring_pitch / m.inertia_kgm2.y();
   // d(w x I w)/dw = [w]x I - [I w]x.
   a.block<3, 3>(kAngVel, kAngVel) = -inertia_inv * (skew(w) * inertia - skew(inertia * w) +
                                                     Matrix3d(m.damping.tail<3>().asDiagonal()));
+  return jac;
+}
+
+Mb3dFilter::Covariance Mb3dFilter::derivativeJacobian(const StateVector& x,
+                                                      const BoatModelParams& m) {
+  const ModelJacobian<kCoreDim> jac = modelJacobian(x, m);
+  Covariance a = Covariance::Zero();
+  a.topLeftCorner<kCoreDim, kCoreDim>() = jac.core_wrt_core;
+  a.block<3, 4>(kLinVel, kEnvForce) = jac.velocity_wrt_model_error;
   return a;
 }
 
@@ -167,13 +181,25 @@ Eigen::Matrix<double, 1, Mb3dFilter::kDim> Mb3dFilter::headingJacobian() {
 void Mb3dFilter::step(double dt) {
   const BoatModelParams& m = params_.model;
   const Vector6d tau = thrust_.at(time_);
-  Covariance f = Covariance::Identity() + dt * derivativeJacobian(x_, m);
+  const ModelJacobian<kCoreDim> a = modelJacobian(x_, m);  // at the state before the step
   const StateVector xdot = derivative(x_, tau, m);
   x_ += dt * xdot;
   recordMotion(dt * xdot.segment<3>(kPos));
-  const double offset_decay = decayGpsOffset<kDim>(params_.gps_offset, dt, kGpsOffset, &x_, &f);
+  const double offset_decay = decayGpsOffset<kDim>(params_.gps_offset, dt, kGpsOffset, &x_);
   x_(kEuler + 2) = wrapAngle(x_(kEuler + 2));
-  covariance_ = f * covariance_ * f.transpose();
+  // F = I + dt A: only eta and nu are coupled densely; the gyro bias, the model-error states
+  // and the map offset keep identity rows and columns (the model-error states feed nu_1 through
+  // the 3x4 block) and the GPS offset decays. See Estimator::propagateModelCovariance.
+  const CoreMatrix f_core = CoreMatrix::Identity() + dt * a.core_wrt_core;
+  const Eigen::Matrix<double, 3, 4> f_linvel_model_error = dt * a.velocity_wrt_model_error;
+  propagateModelCovariance<kDim, kCoreDim>(f_core, f_linvel_model_error, kLinVel, kEnvForce,
+                                           kGpsOffset, offset_decay, &covariance_);
+  addProcessNoise(dt, offset_decay);  // diagonal: P stays exactly symmetric
+  time_ += dt;
+}
+
+void Mb3dFilter::addProcessNoise(double dt, double gps_offset_decay) {
+  const BoatModelParams& m = params_.model;
   // tau_e as white force/torque noise, gyro bias as a random walk.
   const double qf = m.force_noise_density * m.force_noise_density * dt / (m.mass_kg * m.mass_kg);
   covariance_.diagonal().segment<3>(kLinVel).array() += qf;
@@ -187,10 +213,8 @@ void Mb3dFilter::step(double dt) {
   covariance_.diagonal().segment<3>(kBias).array() +=
       params_.gyro_bias_random_walk * params_.gyro_bias_random_walk * dt;
   addModelErrorNoise<kDim>(params_.environment_force, params_.damping_error, params_.gps_offset,
-                           offset_decay, dt, {kEnvForce, kDampingError, kGpsOffset, kMapOffset},
+                           gps_offset_decay, dt, {kEnvForce, kDampingError, kGpsOffset, kMapOffset},
                            &covariance_);
-  covariance_ = 0.5 * (covariance_ + covariance_.transpose());
-  time_ += dt;
 }
 
 void Mb3dFilter::predictTo(double stamp) {

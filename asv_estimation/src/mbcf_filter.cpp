@@ -58,16 +58,32 @@ MbcfFilter::StateVector MbcfFilter::derivative(const StateVector& y, const Matri
   return ydot;
 }
 
-MbcfFilter::Covariance MbcfFilter::derivativeJacobian(const StateVector& y, const Matrix3d& r,
-                                                      const Vector3d& omega,
-                                                      const BoatModelParams& m) {
-  Covariance a = Covariance::Zero();
+Estimator::ModelJacobian<MbcfFilter::kCoreDim> MbcfFilter::modelJacobian(const StateVector& y,
+                                                                         const Matrix3d& r,
+                                                                         const Vector3d& omega,
+                                                                         const BoatModelParams& m) {
+  ModelJacobian<kCoreDim> jac;
+  Eigen::Matrix<double, kCoreDim, kCoreDim>& a = jac.core_wrt_core;  // same indices as y
+  a.setZero();
   a.block<3, 3>(kPos, kVel) = r;
   a(kVel + 2, kPos + 2) = -m.restoring_z / m.mass_kg;
   a.block<3, 3>(kVel, kVel) = -skew(omega) - Matrix3d(linearDamping(y, m).asDiagonal()) / m.mass_kg;
-  a.block<3, 2>(kVel, kEnvForce) = r.transpose().leftCols<2>() / m.mass_kg;
-  a(kVel, kDampingError) = -y(kVel) / m.mass_kg;
-  a(kVel + 1, kDampingError + 1) = -y(kVel + 1) / m.mass_kg;
+  // d(nu_1_dot)/d(b_e, dD): columns b_e north, east, then dD_x, dD_y.
+  Eigen::Matrix<double, 3, 4>& a_model_error = jac.velocity_wrt_model_error;
+  a_model_error.setZero();
+  a_model_error.leftCols<2>() = r.transpose().leftCols<2>() / m.mass_kg;
+  a_model_error(0, 2) = -y(kVel) / m.mass_kg;
+  a_model_error(1, 3) = -y(kVel + 1) / m.mass_kg;
+  return jac;
+}
+
+MbcfFilter::Covariance MbcfFilter::derivativeJacobian(const StateVector& y, const Matrix3d& r,
+                                                      const Vector3d& omega,
+                                                      const BoatModelParams& m) {
+  const ModelJacobian<kCoreDim> jac = modelJacobian(y, r, omega, m);
+  Covariance a = Covariance::Zero();
+  a.topLeftCorner<kCoreDim, kCoreDim>() = jac.core_wrt_core;
+  a.block<3, 4>(kVel, kEnvForce) = jac.velocity_wrt_model_error;
   return a;
 }
 
@@ -102,18 +118,25 @@ void MbcfFilter::step(double dt) {
   const BoatModelParams& m = params_.model;
   const Matrix3d r = attitude_.toRotationMatrix();
   const Vector3d force = thrust_.at(time_).head<3>();
-  Covariance f = Covariance::Identity() + dt * derivativeJacobian(y_, r, omega_, m);
+  const ModelJacobian<kCoreDim> a = modelJacobian(y_, r, omega_, m);  // before the step
   const StateVector ydot = derivative(y_, r, omega_, force, m);
   y_ += dt * ydot;
   recordMotion(dt * ydot.segment<3>(kPos));
-  const double offset_decay = decayGpsOffset<kDim>(params_.gps_offset, dt, kGpsOffset, &y_, &f);
-  covariance_ = f * covariance_ * f.transpose();
+  const double offset_decay = decayGpsOffset<kDim>(params_.gps_offset, dt, kGpsOffset, &y_);
+  // F = I + dt A: only p and nu_1 are coupled densely; the model-error states and the map offset
+  // keep identity rows and columns (the model-error states feed nu_1 through the 3x4 block) and
+  // the GPS offset decays. See Estimator::propagateModelCovariance.
+  using CoreMatrix = Eigen::Matrix<double, kCoreDim, kCoreDim>;
+  const CoreMatrix f_core = CoreMatrix::Identity() + dt * a.core_wrt_core;
+  const Eigen::Matrix<double, 3, 4> f_velocity_model_error = dt * a.velocity_wrt_model_error;
+  propagateModelCovariance<kDim, kCoreDim>(f_core, f_velocity_model_error, kVel, kEnvForce,
+                                           kGpsOffset, offset_decay, &covariance_);
+  // Q is diagonal: P stays exactly symmetric.
   covariance_.diagonal().segment<3>(kVel).array() +=
       m.force_noise_density * m.force_noise_density * dt / (m.mass_kg * m.mass_kg);
   addModelErrorNoise<kDim>(params_.environment_force, params_.damping_error, params_.gps_offset,
                            offset_decay, dt, {kEnvForce, kDampingError, kGpsOffset, kMapOffset},
                            &covariance_);
-  covariance_ = 0.5 * (covariance_ + covariance_.transpose());
   time_ += dt;
 }
 

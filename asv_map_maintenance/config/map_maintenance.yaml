@@ -3,8 +3,8 @@
 # The ICP chain follows libpointmatcher's layout (readingDataPointsFilters, matcher, outlierFilters,
 # errorMinimizer, transformationCheckers) mapped onto this package's own implementation.
 
-# [-] threads of registration, normals, the k-d tree build and the P(dynamic) update (0 = all
-# cores, as OpenMP sees them: the CPU affinity or OMP_NUM_THREADS); the results are the same for
+# [-] threads of registration, normals, the k-d tree build and the P(dynamic) update (0 = every
+# core the process may run on, its CPU affinity: taskset); the results are the same for
 # any count; default 0
 threads: 0
 

@@ -198,17 +198,66 @@ class Estimator {
   struct ModelErrorStates {
     int environment_force, damping_error, gps_offset, map_offset;
   };
-  /// Exact discretization of the GPS offset's b_dot = -b / tau over dt, in the state and in F;
-  /// returns the decay factor (1 when the state is disabled).
+  /// Exact discretization of the GPS offset's b_dot = -b / tau over dt in the state; returns the
+  /// decay factor (1 when the state is disabled): F's GPS-offset block is decay I (see
+  /// propagateModelCovariance).
   template <int Dim>
   static double decayGpsOffset(const GpsOffsetParams& offset, double dt, int at,
-                               Eigen::Matrix<double, Dim, 1>* x,
-                               Eigen::Matrix<double, Dim, Dim>* f) {
+                               Eigen::Matrix<double, Dim, 1>* x) {
     if (!offset.enabled) return 1.0;
     const double decay = std::exp(-dt / offset.time_constant_s);
     x->template segment<3>(at) *= decay;
-    f->template block<3, 3>(at, at) = decay * Eigen::Matrix3d::Identity();
     return decay;
+  }
+  /// The non-zero blocks of the model Jacobian A = d(xdot)/dx of MB3D and MBCF: the model core
+  /// (the states [0, Core) that Fossen's model couples densely: position, attitude, velocities)
+  /// and the velocity rows' dependence on the four model-error states (environment force north,
+  /// east, damping error surge, sway), which is how those enter the model (Eq. 2). Every other
+  /// entry of A is zero (see propagateModelCovariance).
+  template <int Core>
+  struct ModelJacobian {
+    Eigen::Matrix<double, Core, Core> core_wrt_core;
+    Eigen::Matrix<double, 3, 4> velocity_wrt_model_error;
+  };
+  /// P <- F P F^T for the Euler-step transition F = I + dt A of MB3D and MBCF, by blocks instead
+  /// of two dense Dim^3 products. With the core c = [0, Core) and the rest o = [Core, Dim):
+  ///   F = [F_cc F_co; 0 S],  F_co = dt A_co non-zero only in its 3x4 block (velocity rows at
+  ///   `velocity`, model-error columns at `model_error`),  S = diagonal.
+  /// A's rows of the rest are zero: the gyro bias, model-error and map-offset states are random
+  /// walks (their F block is I, their noise is added after) and the GPS offset is Gauss-Markov,
+  /// discretized exactly as decay I (`gps_decay`, at `gps_offset`). A's columns of the rest are
+  /// zero but for the model-error states: the gyro bias enters only the gyro measurement and the
+  /// offsets only the fixes. Hence, exactly (the dense product's terms, summed in another order):
+  ///   W = F_c. P = F_cc P_c. + F_co P_o.            (Core x Dim)
+  ///   P'_cc = W_.c F_cc^T + W_.o F_co^T,  P'_co = W_.o S,  P'_oc = P'_co^T,  P'_oo = S P_oo S.
+  /// For MB3D (25 states, core 12) 5.8k multiplications instead of the dense 31k.
+  /// P' is exactly symmetric (P'_oc is written as P'_co^T, P'_cc and P'_oo are averaged with
+  /// their transposes, which also drops the rounding asymmetry an update may have left in P_oo).
+  /// Fixed-size temporaries only: no heap allocation.
+  template <int Dim, int Core>
+  static void propagateModelCovariance(const Eigen::Matrix<double, Core, Core>& f_core,
+                                       const Eigen::Matrix<double, 3, 4>& f_velocity_model_error,
+                                       int velocity, int model_error, int gps_offset,
+                                       double gps_decay, Eigen::Matrix<double, Dim, Dim>* p) {
+    constexpr int kRest = Dim - Core;
+    // lazyProduct: coefficient-wise products, faster than GEMM's packing at these sizes.
+    Eigen::Matrix<double, Core, Dim> w = f_core.lazyProduct(p->template topRows<Core>());
+    w.template middleRows<3>(velocity).noalias() +=
+        f_velocity_model_error * p->template middleRows<4>(model_error);
+    Eigen::Matrix<double, Core, Core> p_core =
+        w.template leftCols<Core>().lazyProduct(f_core.transpose());
+    p_core.template middleCols<3>(velocity).noalias() +=
+        w.template middleCols<4>(model_error) * f_velocity_model_error.transpose();
+    Eigen::Matrix<double, kRest, kRest> p_rest = p->template bottomRightCorner<kRest, kRest>();
+    if (gps_decay != 1.0) {  // S: the GPS-offset columns of W_.o, rows and columns of P_oo
+      w.template middleCols<3>(gps_offset) *= gps_decay;
+      p_rest.template middleRows<3>(gps_offset - Core) *= gps_decay;
+      p_rest.template middleCols<3>(gps_offset - Core) *= gps_decay;
+    }
+    p->template topRightCorner<Core, kRest>() = w.template rightCols<kRest>();
+    p->template bottomLeftCorner<kRest, Core>() = w.template rightCols<kRest>().transpose();
+    p->template topLeftCorner<Core, Core>() = 0.5 * (p_core + p_core.transpose());
+    p->template bottomRightCorner<kRest, kRest>() = 0.5 * (p_rest + p_rest.transpose());
   }
   /// Process noise of those states over dt, added after F P F^T: random walks of the force and
   /// the damping error, the Gauss-Markov driving noise of the GPS offset (`decay` from

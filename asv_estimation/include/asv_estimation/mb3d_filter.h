@@ -21,7 +21,10 @@
 // uses g_z = G_z (down - equilibrium_down_m); equilibrium_down_m is the CoG's down coordinate at
 // rest in the world frame (configuration, 0 when the world origin sits at the resting CoG depth).
 // Discretization x_{k+1} = x_k + dt xdot_k with the fixed step model.integration_dt_s; a shorter
-// last step reaches a measurement stamp exactly. F = I + dt d(xdot)/dx (analytic).
+// last step reaches a measurement stamp exactly. F = I + dt d(xdot)/dx (analytic); P = F P F^T + Q
+// is propagated by blocks (Estimator::propagateModelCovariance): only eta and nu (the first 12
+// states) are coupled densely; the gyro bias, model-error and offset states have identity or
+// diagonal transitions.
 #pragma once
 
 #include "asv_estimation/boat_model.h"
@@ -38,6 +41,8 @@ class Mb3dFilter : public Estimator {
   using Covariance = Eigen::Matrix<double, kDim, kDim>;
   static constexpr int kPos = 0, kEuler = 3, kLinVel = 6, kAngVel = 9, kBias = 12, kEnvForce = 15,
                        kDampingError = 17, kGpsOffset = 19, kMapOffset = 22;
+  /// eta and nu: the states the model couples densely (the core of propagateModelCovariance).
+  static constexpr int kCoreDim = 12;
 
   explicit Mb3dFilter(const Mb3dParams& params);
 
@@ -64,6 +69,7 @@ class Mb3dFilter : public Estimator {
   // The model, exposed for the Jacobian tests.
   static StateVector derivative(const StateVector& x, const Vector6d& tau,
                                 const BoatModelParams& model);
+  /// Dense A = d(xdot)/dx (25 x 25) of the non-zero blocks of modelJacobian.
   static Covariance derivativeJacobian(const StateVector& x, const BoatModelParams& model);
   static Eigen::Vector3d predictGps(const StateVector& x, const Eigen::Vector3d& lever_frd);
   static Eigen::Matrix<double, 3, kDim> gpsJacobian(const StateVector& x,
@@ -81,7 +87,12 @@ class Mb3dFilter : public Estimator {
   void applyMapOffsetPrior() override;
 
  private:
+  using CoreMatrix = Eigen::Matrix<double, kCoreDim, kCoreDim>;
+  /// The non-zero blocks of d(xdot)/dx (see Estimator::ModelJacobian).
+  static ModelJacobian<kCoreDim> modelJacobian(const StateVector& x, const BoatModelParams& model);
   void step(double dt);
+  /// Q of a step over dt [s], added to the diagonal of P (`gps_offset_decay` from decayGpsOffset).
+  void addProcessNoise(double dt, double gps_offset_decay);
   /// Keeps D + dD >= min_damping_fraction D (a negative damping would make the model unstable).
   void clampDampingError();
   void tryInitialize(double stamp);

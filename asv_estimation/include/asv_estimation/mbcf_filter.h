@@ -45,6 +45,8 @@ class MbcfFilter : public Estimator {
   static constexpr int kDim = 16;
   static constexpr int kPos = 0, kVel = 3, kEnvForce = 6, kDampingError = 8, kGpsOffset = 10,
                        kMapOffset = 13;
+  /// p and nu_1: the states the model couples densely (the core of propagateModelCovariance).
+  static constexpr int kCoreDim = 6;
   using StateVector = Eigen::Matrix<double, kDim, 1>;
   using Covariance = Eigen::Matrix<double, kDim, kDim>;
 
@@ -76,6 +78,7 @@ class MbcfFilter : public Estimator {
   static StateVector derivative(const StateVector& y, const Eigen::Matrix3d& r_ned_frd,
                                 const Eigen::Vector3d& omega_frd, const Eigen::Vector3d& force_frd,
                                 const BoatModelParams& model);
+  /// Dense A = d(ydot)/dy (16 x 16) of the non-zero blocks of modelJacobian.
   static Covariance derivativeJacobian(const StateVector& y, const Eigen::Matrix3d& r_ned_frd,
                                        const Eigen::Vector3d& omega_frd,
                                        const BoatModelParams& model);
@@ -103,6 +106,11 @@ class MbcfFilter : public Estimator {
   template <int N>
   void applyUpdate(const Eigen::Matrix<double, N, 1>& innovation,
                    const Eigen::Matrix<double, N, kDim>& h, const Eigen::Matrix<double, N, N>& r);
+  /// The non-zero blocks of d(ydot)/dy (see Estimator::ModelJacobian).
+  static ModelJacobian<kCoreDim> modelJacobian(const StateVector& y,
+                                               const Eigen::Matrix3d& r_ned_frd,
+                                               const Eigen::Vector3d& omega_frd,
+                                               const BoatModelParams& model);
   void step(double dt);
   /// Keeps D + dD >= min_damping_fraction D (a negative damping would make the model unstable).
   void clampDampingError();
