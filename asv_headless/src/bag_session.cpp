@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <future>
 #include <iomanip>
 #include <iostream>
 #include <limits>
@@ -183,7 +184,10 @@ ProcessSummary BagSession::passAndWriteResults() {
   for (Filter& f : filters_) f.trajectory.shrinkToFit();
   for (ae::Trajectory* t : {&truth_odometry_, &prism_, &gps_}) t->shrinkToFit();
   checkFilters();
-  writeTrajectories();
+  // The estimates' files (text of every sample: ~6 of a 600 s session's 15 s) are written on a
+  // second thread while the evaluation reads the same, now unchanging, trajectories.
+  std::future<void> trajectories_written =
+      std::async(std::launch::async, [this] { writeTrajectories(); });
   const ae::Trajectory truth = truthTrajectory();
   moveGpsToBaseLink(truth);
   ProcessSummary summary;
@@ -195,6 +199,7 @@ ProcessSummary BagSession::passAndWriteResults() {
   for (const std::string& note : notes_) md << note << "\n\n";
   md << estimatorsMarkdown(&summary) << truthMarkdown(truth, summary)
      << gpsAgreementMarkdown(truth, summary) << laserMarkdown() << writeMapAndDescribe();
+  trajectories_written.get();  // rethrows a failed write
   ae::writeFileAtomically(outputFile("summary.md"), md.str());
   summary.markdown = md.str();
   return summary;
