@@ -79,6 +79,12 @@ if(CATKIN_ENABLE_TESTING)
     ASV_ESTIMATION_CONFIG_DIR="${ASV_ESTIMATION_CONFIG_DIR}"
     ASV_MODEL_IDENTIFICATION_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
 
+  # The one vessel model (asv_estimation/vessel_model.h) against frozen copies of the old
+  # equations, in double and in Ceres jets.
+  catkin_add_gtest(test_vessel_model test/test_vessel_model.cpp)
+  target_link_libraries(test_vessel_model ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
+  asv_sanitized_gtest(test_vessel_model)
+
   catkin_add_gtest(test_identifier test/test_identifier.cpp)
   target_link_libraries(test_identifier ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
   asv_sanitized_gtest(test_identifier)

@@ -1,6 +1,7 @@
 #include "asv_estimation/mb3d_filter.h"
 
 #include "asv_estimation/so3.h"
+#include "asv_estimation/vessel_model.h"
 
 #include <algorithm>
 #include <cmath>
@@ -74,27 +75,14 @@ void Mb3dFilter::initialize(double stamp, const StateVector& x, const Covariance
 
 Mb3dFilter::StateVector Mb3dFilter::derivative(const StateVector& x, const Vector6d& tau,
                                                const BoatModelParams& m) {
-  const double roll = x(kEuler), pitch = x(kEuler + 1), yaw = x(kEuler + 2);
-  const Vector3d v = x.segment<3>(kLinVel);
-  const Vector3d w = x.segment<3>(kAngVel);
-  const Vector3d inertia_w = m.inertia_kgm2.cwiseProduct(w);
+  // Eq. 1-4 (vessel_model.h) with the model-error states: the environment force enters as
+  // tau + R^T (b_e, 0) and the damping error as D_x + dD_x, D_y + dD_y.
+  FossenModel<double> model = fossenModelOf(m);
+  model.linear_damping_kgps += Vector3d(x(kDampingError), x(kDampingError + 1), 0.0);
+  const Vector3d environment_ned(x(kEnvForce), x(kEnvForce + 1), 0.0);
   StateVector xdot = StateVector::Zero();
-  // Eq. 1: eta_dot = J(eta) nu.
-  xdot.segment<3>(kPos) = rotationFromEuler(roll, pitch, yaw) * v;
-  xdot.segment<3>(kEuler) = eulerRateTransform(roll, pitch) * w;
-  // Eq. 2-4: M nu_dot = tau - C(nu) nu - D nu - G eta, with C(nu) nu = [m w x v; w x (I_g w)].
-  const Vector3d restoring_force(0.0, 0.0, m.restoring_z * (x(kPos + 2) - m.equilibrium_down_m));
-  const Vector3d restoring_moment(m.restoring_roll * roll, m.restoring_pitch * pitch, 0.0);
-  const Vector3d environment_frd = rotationFromEuler(roll, pitch, yaw).transpose() *
-                                   Vector3d(x(kEnvForce), x(kEnvForce + 1), 0.0);
-  const Vector3d linear_damping =
-      m.damping.head<3>() + Vector3d(x(kDampingError), x(kDampingError + 1), 0.0);
-  xdot.segment<3>(kLinVel) = (tau.head<3>() + environment_frd - m.mass_kg * w.cross(v) -
-                              linear_damping.cwiseProduct(v) - restoring_force) /
-                             m.mass_kg;
-  xdot.segment<3>(kAngVel) =
-      (tau.tail<3>() - w.cross(inertia_w) - m.damping.tail<3>().cwiseProduct(w) - restoring_moment)
-          .cwiseQuotient(m.inertia_kgm2);
+  xdot.head<kCoreDim>() =
+      fossenStateDerivative<double>(model, x.head<kCoreDim>(), tau, &environment_ned);
   return xdot;
 }
 

@@ -1,6 +1,7 @@
 #include "asv_estimation/mbcf_filter.h"
 
 #include "asv_estimation/so3.h"
+#include "asv_estimation/vessel_model.h"
 
 #include <algorithm>
 #include <cmath>
@@ -50,11 +51,12 @@ MbcfFilter::StateVector MbcfFilter::derivative(const StateVector& y, const Matri
   StateVector ydot = StateVector::Zero();
   const Vector3d v = y.segment<3>(kVel);
   ydot.segment<3>(kPos) = r * v;
-  const Vector3d restoring(0.0, 0.0, m.restoring_z * (y(kPos + 2) - m.equilibrium_down_m));
+  // The translational rows of Eq. 2-4 (vessel_model.h); the attitude and rate are the IMU's.
+  FossenModel<double> model = fossenModelOf(m);
+  model.linear_damping_kgps = linearDamping(y, m);
   const Vector3d environment_frd = r.transpose() * Vector3d(y(kEnvForce), y(kEnvForce + 1), 0.0);
-  ydot.segment<3>(kVel) = (force + environment_frd - m.mass_kg * omega.cross(v) -
-                           linearDamping(y, m).cwiseProduct(v) - restoring) /
-                          m.mass_kg;
+  ydot.segment<3>(kVel) =
+      linearAcceleration<double>(model, v, omega, force + environment_frd, y(kPos + 2));
   return ydot;
 }
 
@@ -107,7 +109,7 @@ Vector3d MbcfFilter::modelAcceleration(const StateVector& y, const Matrix3d& r,
                                        const Vector3d& force, const BoatModelParams& m) {
   // The accelerometer senses every non-gravitational force: thrust, damping and the part of
   // buoyancy that is not balancing gravity (the restoring force G_z eta_z).
-  const Vector3d restoring(0.0, 0.0, m.restoring_z * (y(kPos + 2) - m.equilibrium_down_m));
+  const Vector3d restoring = restoringForce<double>(fossenModelOf(m), y(kPos + 2));
   const Vector3d environment_frd = r.transpose() * Vector3d(y(kEnvForce), y(kEnvForce + 1), 0.0);
   return (force + environment_frd - linearDamping(y, m).cwiseProduct(y.segment<3>(kVel)) -
           restoring) /

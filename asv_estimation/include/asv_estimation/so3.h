@@ -66,16 +66,25 @@ inline double wrapAngle(double angle) {
   return wrapped - M_PI;
 }
 
-/// R_world_body of ZYX Euler angles [rad].
-inline Eigen::Matrix3d rotationFromEuler(double roll, double pitch, double yaw) {
-  const double cr = std::cos(roll), sr = std::sin(roll);
-  const double cp = std::cos(pitch), sp = std::sin(pitch);
-  const double cy = std::cos(yaw), sy = std::sin(yaw);
-  Eigen::Matrix3d r;
+/// R_world_body of ZYX Euler angles [rad]. Templated on the scalar so that the vessel model
+/// (vessel_model.h) runs on Ceres jets too; the double overload below is what the filters call.
+/// `inline` on purpose: GCC inlines templates without it less eagerly, and an out-of-line call
+/// cost the MB3D step ~5 %.
+template <typename T>
+inline Eigen::Matrix<T, 3, 3> rotationFromEuler(const T& roll, const T& pitch, const T& yaw) {
+  using std::cos;  // std:: for double, ceres:: (found by ADL) for jets
+  using std::sin;
+  const T cr = cos(roll), sr = sin(roll);
+  const T cp = cos(pitch), sp = sin(pitch);
+  const T cy = cos(yaw), sy = sin(yaw);
+  Eigen::Matrix<T, 3, 3> r;
   r << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,  //
       sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,   //
       -sp, cp * sr, cp * cr;
   return r;
+}
+inline Eigen::Matrix3d rotationFromEuler(double roll, double pitch, double yaw) {
+  return rotationFromEuler<double>(roll, pitch, yaw);
 }
 
 /// ZYX Euler angles (roll, pitch, yaw) [rad] of R_world_body.
@@ -95,13 +104,21 @@ inline Eigen::RowVector3d headingJacobianWorldError(const Eigen::Matrix3d& r) {
   return Eigen::RowVector3d(-r(0, 0) * r(2, 0), -r(1, 0) * r(2, 0), horizontal2) / horizontal2;
 }
 
-/// Euler-rate transform T(Theta) of Fossen: dTheta/dt = T * omega_body.
-inline Eigen::Matrix3d eulerRateTransform(double roll, double pitch) {
-  const double cr = std::cos(roll), sr = std::sin(roll);
-  const double cp = std::cos(pitch), tp = std::tan(pitch);
-  Eigen::Matrix3d t;
-  t << 1.0, sr * tp, cr * tp, 0.0, cr, -sr, 0.0, sr / cp, cr / cp;
+/// Euler-rate transform T(Theta) of Fossen: dTheta/dt = T * omega_body. Templated like
+/// rotationFromEuler.
+template <typename T>
+inline Eigen::Matrix<T, 3, 3> eulerRateTransform(const T& roll, const T& pitch) {
+  using std::cos;
+  using std::sin;
+  using std::tan;
+  const T cr = cos(roll), sr = sin(roll);
+  const T cp = cos(pitch), tp = tan(pitch);
+  Eigen::Matrix<T, 3, 3> t;
+  t << T(1.0), sr * tp, cr * tp, T(0.0), cr, -sr, T(0.0), sr / cp, cr / cp;
   return t;
+}
+inline Eigen::Matrix3d eulerRateTransform(double roll, double pitch) {
+  return eulerRateTransform<double>(roll, pitch);
 }
 
 }  // namespace asv_estimation

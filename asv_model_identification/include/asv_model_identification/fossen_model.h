@@ -1,17 +1,17 @@
-// The linear Fossen model of the paper (Eq. 1-4) exactly as asv_estimation's MB3D filter writes it
-// (Mb3dFilter::derivative), templated so that Ceres can differentiate the prediction error with
-// respect to the parameters. test_fossen_model checks both against each other numerically.
+// The paper's linear Fossen model (Eq. 1-4) for the identifier: a thin adapter from the Table 1
+// parameter vector that Ceres differentiates to asv_estimation's model (vessel_model.h, the one
+// implementation MB3D predicts with), and the RK4 step the fit integrates it with.
 //
 // State x (12) = [north, east, down [m] (NED), roll, pitch, yaw [rad] (ZYX),
 //                 u, v, w [m/s], p, q, r [rad/s] (FRD body at the CoG)].
 #pragma once
 
 #include <asv_estimation/params.h>
+#include <asv_estimation/vessel_model.h>
 
 #include <Eigen/Core>
 
 #include <array>
-#include <cmath>
 #include <string>
 
 namespace asv_model_identification {
@@ -46,43 +46,35 @@ ParameterVector parametersOf(const asv_estimation::BoatModelParams& model);
 asv_estimation::BoatModelParams withParameters(const asv_estimation::BoatModelParams& model,
                                                const ParameterVector& parameters);
 
-/// xdot of Eq. 1-4 for the Table 1 parameters `p` (kParameterCount values), mass [kg], the
-/// equilibrium down coordinate [m] of the CoG and the generalized thrust force tau (FRD, [N], [N
-/// m]).
+/// The model of asv_estimation (vessel_model.h) with the Table 1 parameters `p`
+/// (kParameterCount values), in the scalar the fit differentiates.
 template <typename T>
-void fossenDerivative(const T* x, const double* tau, const T* p, double mass_kg,
-                      const T& equilibrium_down_m, T* xdot) {
-  using std::cos;
-  using std::sin;
-  using std::tan;
-  const T& roll = x[3];
-  const T& pitch = x[4];
-  const T& yaw = x[5];
-  const T cr = cos(roll), sr = sin(roll), cp = cos(pitch), sp = sin(pitch), tp = tan(pitch);
-  const T cy = cos(yaw), sy = sin(yaw);
-  const T& u = x[6];
-  const T& v = x[7];
-  const T& w = x[8];
-  const T& wp = x[9];
-  const T& wq = x[10];
-  const T& wr = x[11];
-  // Eq. 1: eta_dot = J(eta) nu (ZYX rotation and Euler-rate transform).
-  xdot[0] = cy * cp * u + (cy * sp * sr - sy * cr) * v + (cy * sp * cr + sy * sr) * w;
-  xdot[1] = sy * cp * u + (sy * sp * sr + cy * cr) * v + (sy * sp * cr - cy * sr) * w;
-  xdot[2] = -sp * u + cp * sr * v + cp * cr * w;
-  xdot[3] = wp + sr * tp * wq + cr * tp * wr;
-  xdot[4] = cr * wq - sr * wr;
-  xdot[5] = (sr * wq + cr * wr) / cp;
-  // Eq. 2-4: M nu_dot = tau - C(nu) nu - D nu - G eta with C(nu) nu = [m w x v; w x (I w)].
-  const T m(mass_kg);
-  xdot[6] = (T(tau[0]) - m * (wq * w - wr * v) - p[kDx] * u) / m;
-  xdot[7] = (T(tau[1]) - m * (wr * u - wp * w) - p[kDy] * v) / m;
-  xdot[8] =
-      (T(tau[2]) - m * (wp * v - wq * u) - p[kDz] * w - p[kGz] * (x[2] - equilibrium_down_m)) / m;
-  const T ip = p[kIphi] * wp, iq = p[kItheta] * wq, ir = p[kIpsi] * wr;
-  xdot[9] = (T(tau[3]) - (wq * ir - wr * iq) - p[kDphi] * wp - p[kGphi] * roll) / p[kIphi];
-  xdot[10] = (T(tau[4]) - (wr * ip - wp * ir) - p[kDtheta] * wq - p[kGtheta] * pitch) / p[kItheta];
-  xdot[11] = (T(tau[5]) - (wp * iq - wq * ip) - p[kDpsi] * wr) / p[kIpsi];
+inline asv_estimation::FossenModel<T> fossenModel(const T* p, double mass_kg,
+                                                  const T& equilibrium_down_m) {
+  asv_estimation::FossenModel<T> m;
+  m.mass_kg = T(mass_kg);
+  m.inertia_kgm2 << p[kIphi], p[kItheta], p[kIpsi];
+  m.linear_damping_kgps << p[kDx], p[kDy], p[kDz];
+  m.angular_damping_kgm2ps << p[kDphi], p[kDtheta], p[kDpsi];
+  m.restoring_z_kgps2 = p[kGz];
+  m.restoring_roll_kgm2ps2 = p[kGphi];
+  m.restoring_pitch_kgm2ps2 = p[kGtheta];
+  m.equilibrium_down_m = equilibrium_down_m;
+  return m;
+}
+
+/// xdot of Eq. 1-4 (asv_estimation::fossenStateDerivative) for the Table 1 parameters `p`, mass
+/// [kg], the equilibrium down coordinate [m] of the CoG and the generalized thrust force tau
+/// (FRD, [N], [N m]). Raw arrays because rk4Step and Ceres work on them.
+template <typename T>
+inline void fossenDerivative(const T* x, const double* tau, const T* p, double mass_kg,
+                             const T& equilibrium_down_m, T* xdot) {
+  using Vector12T = asv_estimation::Vector12T<T>;
+  const Vector6d tau_frd = Eigen::Map<const Vector6d>(tau);
+  Eigen::Map<Vector12T> xdot_out(xdot);
+  xdot_out = asv_estimation::fossenStateDerivative<T>(fossenModel(p, mass_kg, equilibrium_down_m),
+                                                      Eigen::Map<const Vector12T>(x),
+                                                      tau_frd.template cast<T>());
 }
 
 /// One classical Runge-Kutta step of length h [s] with tau held over the step. RK4 rather than
