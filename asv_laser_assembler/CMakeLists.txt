@@ -114,6 +114,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_assembler_geometry.cpp
     test/test_assembler_bad_input.cpp
     test/test_sweep_segmentation.cpp
+    test/test_lazy_no_return_rays.cpp
     test/test_config_and_files.cpp
     test/test_pole_analysis.cpp)
   target_link_libraries(test_${PROJECT_NAME}_core ${PROJECT_NAME}_core ${GTEST_MAIN_LIBRARIES})

@@ -152,6 +152,11 @@ ProcessSummary BagSession::run() {
   buildFilters();
   buildLaser();
   buildMap();
+  // Rays without return are evidence for the map's P(dynamic) only (the output bag holds the
+  // sweeps alone): not made when nothing uses them.
+  if (assembler_)
+    assembler_->setNoReturnRaysWanted(maintainer_ &&
+                                      maintainer_->params().dynamic.use_no_return_rays);
   anchorContinuedMap();
   openOutputs();
   try {
@@ -554,7 +559,10 @@ void BagSession::releaseScans(bool all) {
 }
 
 void BagSession::processSweeps() {
-  for (la::Sweep& sweep : assembler_->takeSweeps()) processSweep(sweep);
+  for (la::Sweep& sweep : assembler_->takeSweeps()) {
+    processSweep(sweep);
+    assembler_->recycle(std::move(sweep));  // its storage refilled by a later sweep
+  }
 }
 
 void BagSession::processSweep(la::Sweep& sweep) {

@@ -1,9 +1,10 @@
 // Time per 1081-beam scan with per-beam encoder and pose interpolation (target <= 50 us;
-// laser_geometry + tf2 needs 110-120 us while looking up only two poses). The simulated scans
+// laser_geometry + tf2 needs 60-120 us while looking up only two poses). The simulated scans
 // hit the wall and the pole with ~400 of their 1081 beams within range (counter points_per_scan;
 // the others see nothing: rays without return). bench_laser_geometry_peer runs laser_geometry on
 // the same scans (tools/bench_peers.py compares the two). Run: bench_laser_assembler
 #include <algorithm>
+#include <utility>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -49,15 +50,23 @@ void assembleScans(benchmark::State& state, bool no_return_rays) {
       state.PauseTiming();
       points += assembler.counters().points_assembled;
       rays += assembler.counters().beams_no_return;
+      assembler.flush();
+      std::vector<asv_laser_assembler::Sweep> left = assembler.takeSweeps();
       assembler = LaserAssembler(config);
+      for (asv_laser_assembler::Sweep& sweep : left) assembler.recycle(std::move(sweep));
       k = 0;
       offset += num_scans * sim.scan_period + 1.0;
       feed(-0.05, num_scans * sim.scan_period + 0.05);
       state.ResumeTiming();
     }
     if (assembler.pendingPoints() > 2000000 || k % 100 == 0) {
+      // Handed back as the nodelet does once it has copied them into messages (and as the
+      // laser_geometry peer reuses its output cloud): the sweeps refill these vectors instead of
+      // faulting in fresh pages, whose cost depends on the allocator's state.
       state.PauseTiming();
-      assembler.takeSweeps();
+      for (asv_laser_assembler::Sweep& sweep : assembler.takeSweeps()) {
+        assembler.recycle(std::move(sweep));
+      }
       state.ResumeTiming();
     }
   }
@@ -75,8 +84,9 @@ void BM_AssembleScan1081(benchmark::State& state) {
 }
 BENCHMARK(BM_AssembleScan1081)->Unit(benchmark::kMicrosecond);
 
-// The same without the rays without return (scan.no_return_rays false): the cloud alone, what
-// laser_geometry produces.
+// The same without the rays without return (scan.no_return_rays false; setNoReturnRaysWanted
+// (false), what the nodelet does without a subscriber to them, takes the same path): the cloud
+// alone, what laser_geometry produces.
 void BM_AssembleScan1081WithoutRays(benchmark::State& state) {
   assembleScans(state, false);
 }

@@ -1,8 +1,11 @@
 // Cost of one 1081-beam scan through the nodelet's AssemblerPipeline: the screening of its TF
 // (2.5 transforms) and encoder (2.5 samples) messages, the TF hole check, tf2 lookups every
-// ros.tf_sample_period over the scan, the core's assembly, and the buffer trimming. Not a test.
+// ros.tf_sample_period over the scan, the core's assembly, and the buffer trimming; without a
+// consumer of the rays without return (the nodelet without a /laser/sweep_no_return subscriber,
+// BM_PipelineScan1081) and with one (BM_PipelineScan1081WithRays). Not a test.
 // Run: bench_laser_assembler_pipeline
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -21,7 +24,15 @@ geometry_msgs::TransformStamped transform(double stamp, const std::string& paren
   return la::test::stampedTransform(ros::Time(stamp), parent, child, p, q);
 }
 
-void BM_PipelineScan1081(benchmark::State& state) {
+/// What the nodelet does with the completed sweeps but the messages: hands them back once
+/// published.
+std::size_t processAndRecycle(la::AssemblerPipeline* pipeline, double now) {
+  std::vector<la::Sweep> sweeps = pipeline->process(now);
+  for (la::Sweep& s : sweeps) pipeline->recycle(std::move(s));
+  return sweeps.size();
+}
+
+void pipelineScans(benchmark::State& state, bool rays_wanted) {
   la::test::Simulator sim;
   const int num_scans = 400;  // 10 s, replayed with growing stamps
   std::vector<la::test::SimulatedScan> scans;
@@ -29,7 +40,8 @@ void BM_PipelineScan1081(benchmark::State& state) {
   la::NodeOptions options;
   tf2::BufferCore tf;
   la::AssemblerPipeline pipeline(sim.calibration, options, &tf);
-  const double t0 = 1000.0;  // [s] stamps = scene time + t0 + replay offset
+  pipeline.setNoReturnRaysWanted(rays_wanted);  // what the nodelet decides per scan
+  const double t0 = 1000.0;                     // [s] stamps = scene time + t0 + replay offset
   tf2_msgs::TFMessage mount;
   mount.transforms.push_back(transform(t0, "base_link", "laser_mount",
                                        sim.calibration.base_to_mount.translation(),
@@ -53,7 +65,7 @@ void BM_PipelineScan1081(benchmark::State& state) {
       e.header.stamp = ros::Time(te + offset);
       e.angle = sim.encoderReading(te);
       pipeline.addEncoder(e, ts + offset);
-      sweeps += pipeline.process(ts + offset).size();
+      sweeps += processAndRecycle(&pipeline, ts + offset);
     }
     sensor_msgs::LaserScanPtr msg(new sensor_msgs::LaserScan);
     msg->header.stamp = ros::Time(scene + offset);
@@ -67,14 +79,26 @@ void BM_PipelineScan1081(benchmark::State& state) {
     msg->ranges = scans[scan % num_scans].ranges;
     msg->intensities = scans[scan % num_scans].intensities;
     pipeline.addScan(msg, deliver + offset);
-    sweeps += pipeline.process(deliver + offset).size();
+    sweeps += processAndRecycle(&pipeline, deliver + offset);
     ++scan;
   }
   state.counters["sweeps"] = static_cast<double>(sweeps);
   state.counters["points"] = static_cast<double>(pipeline.counters().core.points_assembled);
+  state.counters["no_return_rays"] = static_cast<double>(pipeline.counters().core.beams_no_return);
   state.SetItemsProcessed(state.iterations());
 }
+
+// Nobody subscribes to /laser/sweep_no_return: the +Inf beams cost what any out-of-range beam does.
+void BM_PipelineScan1081(benchmark::State& state) {
+  pipelineScans(state, false);
+}
 BENCHMARK(BM_PipelineScan1081)->Unit(benchmark::kMicrosecond);
+
+// Map maintenance with dynamic.use_no_return_rays subscribes: ~640 rays per scan besides the cloud.
+void BM_PipelineScan1081WithRays(benchmark::State& state) {
+  pipelineScans(state, true);
+}
+BENCHMARK(BM_PipelineScan1081WithRays)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -34,6 +34,33 @@ void LaserAssembler::setBaseToMount(const Eigen::Isometry3d& base_to_mount) {
   rebuildConstantTerms();
 }
 
+void LaserAssembler::setNoReturnRaysWanted(bool wanted) {
+  no_return_rays_wanted_ = wanted;
+  if (producesNoReturnRays()) return;
+  // Nobody will read the rays of the sweep in progress: they go now, not with the sweep.
+  std::vector<SweepPoint>().swap(current_.no_return);
+  std::vector<SweepPoint>().swap(spare_rays_);
+}
+
+void LaserAssembler::recycle(Sweep&& sweep) {
+  // The larger vector is kept, unless mostly empty (left from an unusually long sweep): a spare
+  // never holds more than four times what its last sweep needed (one doubling past a longer
+  // stroke, and some).
+  const auto keep = [](std::vector<SweepPoint>* spare, std::vector<SweepPoint>* used) {
+    if (used->capacity() > spare->capacity() && used->capacity() <= 4 * used->size())
+      spare->swap(*used);
+  };
+  keep(&spare_points_, &sweep.points);
+  if (producesNoReturnRays()) keep(&spare_rays_, &sweep.no_return);
+}
+
+void LaserAssembler::takeSpareVectors(Sweep* sweep) {
+  if (spare_points_.capacity() > sweep->points.capacity()) sweep->points.swap(spare_points_);
+  sweep->points.clear();
+  if (spare_rays_.capacity() > sweep->no_return.capacity()) sweep->no_return.swap(spare_rays_);
+  sweep->no_return.clear();
+}
+
 void LaserAssembler::rebuildConstantTerms() {
   // R_axis(theta) v = v_par + cos(theta) v_perp + sin(theta) (k x v): the parts that do not depend
   // on theta are rotated into base_link once, so a beam costs two 3x3 products and no sin/cos.
@@ -124,6 +151,8 @@ bool LaserAssembler::addScan(const ScanView& scan) {
       limits_given ? std::min(config_.range_max, scan.range_max) : config_.range_max;
   const double scale = config_.encoder_scale;
   const double zero = config_.encoder_zero;
+  // Without a consumer a +Inf beam is just out of range: it costs its pose recurrence, no point.
+  const bool keep_rays = producesNoReturnRays();
   constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
 
   // Encoder interval [enc_t0, enc_t1) and the nod-angle recurrence (c, s) valid for beam enc_beam.
@@ -275,7 +304,7 @@ bool LaserAssembler::addScan(const ScanView& scan) {
 
     // --- range
     const float r = scan.ranges[i];
-    const bool no_return = config_.no_return_rays && r == std::numeric_limits<float>::infinity();
+    const bool no_return = keep_rays && r == std::numeric_limits<float>::infinity();
     if (!no_return && (!std::isfinite(r) || r < range_min || r > range_max)) {
       ++counters_.beams_out_of_range;
       continue;
@@ -323,8 +352,7 @@ void LaserAssembler::trackNod(double nod_angle, double time) {
   if (!current_started_) {
     current_started_ = true;
     current_.start_time = time;
-    current_.points.clear();
-    current_.no_return.clear();
+    takeSpareVectors(&current_);
     direction_ = NodDirection::kUnknown;
     reference_angle_ = nod_angle;
     return;
@@ -368,15 +396,17 @@ void LaserAssembler::trackNod(double nod_angle, double time) {
 void LaserAssembler::closeSweep(std::size_t split_index, double split_time,
                                 NodDirection next_direction) {
   Sweep next;
+  takeSpareVectors(&next);
   next.start_time = split_time;
   next.direction = next_direction;
   const double shift = split_time - current_.start_time;
   next.points.assign(current_.points.begin() + static_cast<std::ptrdiff_t>(split_index),
                      current_.points.end());
-  // The rays without return split at the same time (both vectors are in beam-time order).
-  const auto ray_split = std::find_if(
+  // The rays without return split at the same time. Their times never decrease (beam-time order,
+  // t_offset rounded monotonically), so a binary search finds the first one at or after it.
+  const auto ray_split = std::partition_point(
       current_.no_return.begin(), current_.no_return.end(),
-      [&](const SweepPoint& p) { return current_.start_time + p.t_offset >= split_time; });
+      [&](const SweepPoint& p) { return current_.start_time + p.t_offset < split_time; });
   next.no_return.assign(ray_split, current_.no_return.end());
   current_.no_return.erase(ray_split, current_.no_return.end());
   for (std::vector<SweepPoint>* v : {&next.points, &next.no_return}) {
@@ -394,6 +424,7 @@ void LaserAssembler::emit(Sweep&& sweep) {
   if (sweep.points.empty()) return;
   if (sweep.points.size() < static_cast<std::size_t>(config_.min_sweep_points)) {
     ++counters_.sweeps_rejected_too_few_points;
+    recycle(std::move(sweep));
     return;
   }
   sweep.end_time = sweep.start_time + static_cast<double>(sweep.points.back().t_offset);

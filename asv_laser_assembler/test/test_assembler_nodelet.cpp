@@ -1,11 +1,16 @@
 // rostest (nodelet and node): the assembler fed live (wall-clock stamps) from the analytic scene
-// through /laser/scan, /laser/encoder and TF, with a few bad messages slipped in. Checks laziness,
-// the PointCloud2 layout, the geometry, and that /diagnostics counts exactly the bad messages.
+// through /laser/scan, /laser/encoder and TF, with a few bad messages slipped in. Checks laziness
+// (of the scanner subscriptions, and of the rays without return: assembled only once
+// /laser/sweep_no_return has a subscriber, here from the first sweep on), the PointCloud2 layout,
+// the geometry, and that /diagnostics counts exactly the bad messages.
 // (The full bad-input matrix runs in process on the same pipeline: test_assembler_pipeline.cpp.)
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <limits>
 #include <mutex>
+#include <string>
 #include <vector>
 
 #include <asv_msgs/EncoderAngle.h>
@@ -91,6 +96,12 @@ TEST(AssemblerNodelet, PublishesMotionCompensatedSweepsOnlyWhenSubscribed) {
   ASSERT_EQ(scan_pub.getNumSubscribers(), 1u);
   ASSERT_EQ(encoder_pub.getNumSubscribers(), 1u);
 
+  // The rays without return are subscribed to once the first sweep is out: until then the
+  // nodelet must not assemble them (counted in beams_no_return), and that sweep gets none.
+  std::vector<sensor_msgs::PointCloud2ConstPtr> ray_clouds;
+  ros::Subscriber rays_sub;
+  std::size_t infinite_beams_after_first_sweep = 0;  // of the good scans from 0.5 s on
+
   // Live feed: the scene's time t runs with the ROS clock from `start`.
   const ros::Time start = ros::Time::now();
   const double duration = 3.2;  // [s]
@@ -100,6 +111,16 @@ TEST(AssemblerNodelet, PublishesMotionCompensatedSweepsOnlyWhenSubscribed) {
   double now = -1.0;
   while (ros::ok() && now < duration + 0.4) {
     now = (ros::Time::now() - start).toSec();
+    if (!rays_sub) {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!clouds.empty()) {
+        rays_sub = nh.subscribe<sensor_msgs::PointCloud2>(
+            "/laser/sweep_no_return", 10, [&](const sensor_msgs::PointCloud2ConstPtr& c) {
+              std::lock_guard<std::mutex> lock(mutex);
+              ray_clouds.push_back(c);
+            });
+      }
+    }
     // TF and encoder go out up to 50 ms ahead of the clock, each scan once its last beam is past.
     while (next_sample * 0.01 <= now + 0.05 && next_sample * 0.01 <= duration + 0.3) {
       const double t = next_sample * 0.01;
@@ -156,15 +177,22 @@ TEST(AssemblerNodelet, PublishesMotionCompensatedSweepsOnlyWhenSubscribed) {
       scan->ranges = s.ranges;
       scan->intensities = s.intensities;
       scan_pub.publish(scan);
+      if (scan_t >= 0.5) {
+        infinite_beams_after_first_sweep += static_cast<std::size_t>(
+            std::count(s.ranges.begin(), s.ranges.end(), std::numeric_limits<float>::infinity()));
+      }
       ++next_scan;
     }
     rate.sleep();
   }
   ros::WallDuration(0.5).sleep();
   sweep_sub.shutdown();
+  rays_sub.shutdown();
   // Lazy the other way too: without subscribers the nodelet lets go of the scanner topics.
   const ros::WallTime release_until = ros::WallTime::now() + ros::WallDuration(10.0);
-  while (scan_pub.getNumSubscribers() > 0 && ros::WallTime::now() < release_until) {
+  // (Both: each publisher learns of its own disconnection, one after the other.)
+  while ((scan_pub.getNumSubscribers() > 0 || encoder_pub.getNumSubscribers() > 0) &&
+         ros::WallTime::now() < release_until) {
     ros::WallDuration(0.01).sleep();
   }
   EXPECT_EQ(scan_pub.getNumSubscribers(), 0u);
@@ -173,6 +201,7 @@ TEST(AssemblerNodelet, PublishesMotionCompensatedSweepsOnlyWhenSubscribed) {
   // /diagnostics (every ros.diagnostics_period = 1 s) counts exactly the bad messages.
   const ros::WallTime diagnostics_until = ros::WallTime::now() + ros::WallDuration(1.5);
   while (ros::WallTime::now() < diagnostics_until) ros::WallDuration(0.05).sleep();
+  std::uint64_t rays_assembled = 0;
   {
     std::lock_guard<std::mutex> lock(diagnostics_mutex);
     ASSERT_TRUE(have_status);
@@ -188,6 +217,8 @@ TEST(AssemblerNodelet, PublishesMotionCompensatedSweepsOnlyWhenSubscribed) {
     EXPECT_EQ(value("encoder_samples_rejected"), "1");
     EXPECT_EQ(value("scans_rejected_stamp"), "0");
     EXPECT_EQ(value("restarts_scan_jump"), "0");
+    ASSERT_NE(value("beams_no_return"), "missing");
+    rays_assembled = std::stoull(value("beams_no_return"));
     EXPECT_EQ(worst_level, diagnostic_msgs::DiagnosticStatus::WARN);
     std::printf("diagnostics: level %d, %s\n", last_status.level, last_status.message.c_str());
   }
@@ -233,6 +264,42 @@ TEST(AssemblerNodelet, PublishesMotionCompensatedSweepsOnlyWhenSubscribed) {
       EXPECT_LT(fit.rms_distance, 0.0095);
     }
   }
+
+  // The rays: none for the first sweep (nobody subscribed yet), those of the second from the
+  // subscription on, all of the third; each cloud stamped as its sweep, each ray from the true
+  // laser position to range_max.
+  ASSERT_EQ(ray_clouds.size(), 2u);
+  std::size_t rays_published = 0;
+  for (std::size_t k = 0; k < ray_clouds.size(); ++k) {
+    const sensor_msgs::PointCloud2& c = *ray_clouds[k];
+    EXPECT_EQ(c.header.stamp, clouds[k + 1]->header.stamp);
+    EXPECT_EQ(c.header.frame_id, "map");
+    ASSERT_EQ(c.point_step, 32u);
+    ASSERT_EQ(c.data.size(), static_cast<std::size_t>(c.width) * 32u);
+    double worst_range_error = 0.0, worst_origin_error = 0.0;  // [m]
+    for (uint32_t i = 0; i < c.width; ++i) {
+      float v[8];
+      std::memcpy(v, &c.data[32 * i], sizeof(v));
+      const Eigen::Vector3d end(v[0], v[1], v[2]), origin(v[5], v[6], v[7]);
+      const double t = (c.header.stamp - start).toSec() + v[4];
+      worst_range_error = std::max(worst_range_error, std::abs((end - origin).norm() - 30.0));
+      worst_origin_error =
+          std::max(worst_origin_error, (origin - sim.laserPose(t).translation()).norm());
+    }
+    std::printf("nodelet rays of sweep %zu: %u, worst range error %.2e m, origin error %.2e m\n",
+                k + 1, c.width, worst_range_error, worst_origin_error);
+    EXPECT_GT(c.width, 1000u);
+    EXPECT_LT(worst_range_error, 1e-3);
+    EXPECT_LT(worst_origin_error, 1e-4);
+    rays_published += c.width;
+  }
+  // Assembled only from the subscription on: no more than the +Inf beams after the first sweep
+  // (all +Inf beams from the start without laziness), at least those published.
+  std::printf("rays assembled %lu, published %zu, +Inf beams after the first sweep %zu\n",
+              static_cast<unsigned long>(rays_assembled), rays_published,
+              infinite_beams_after_first_sweep);
+  EXPECT_GE(rays_assembled, rays_published);
+  EXPECT_LE(rays_assembled, infinite_beams_after_first_sweep);
 }
 
 }  // namespace

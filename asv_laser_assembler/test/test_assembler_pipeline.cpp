@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -259,6 +260,36 @@ TEST(AssemblerPipeline, CleanFeedGivesExactSweeps) {
   EXPECT_EQ(c.scans_processed, c.scans_received);
   EXPECT_EQ(c.beams_no_pose, 0u);
   EXPECT_EQ(c.beams_no_encoder, 0u);
+}
+
+// The nodelet asks for the rays without return only while someone subscribes to them: without,
+// the sweeps are bitwise those made with the rays and hold none, also after a restart (bag loop).
+TEST(AssemblerPipeline, RaysWithoutReturnOnlyForAConsumerAndTheSameSweepsEitherWay) {
+  Feed with_rays, without_rays;
+  without_rays.pipeline->setNoReturnRaysWanted(false);
+  for (Feed* f : {&with_rays, &without_rays}) {
+    f->run(0.0, 2.2);
+    f->pipeline->restart();
+    f->run(2.2, 4.8);  // sweeps 0.5-1.5 s, then after the restart 2.5-3.5 s and 3.5-4.5 s
+  }
+  ASSERT_EQ(with_rays.sweeps.size(), without_rays.sweeps.size());
+  ASSERT_GE(with_rays.sweeps.size(), 3u);
+  std::size_t rays = 0;
+  for (std::size_t k = 0; k < with_rays.sweeps.size(); ++k) {
+    const Sweep& a = with_rays.sweeps[k];
+    const Sweep& b = without_rays.sweeps[k];
+    EXPECT_EQ(a.start_time, b.start_time) << "sweep " << k;
+    ASSERT_EQ(a.points.size(), b.points.size()) << "sweep " << k;
+    EXPECT_EQ(std::memcmp(a.points.data(), b.points.data(), a.points.size() * sizeof(SweepPoint)),
+              0)
+        << "sweep " << k;
+    EXPECT_TRUE(b.no_return.empty()) << "sweep " << k;
+    rays += a.no_return.size();
+  }
+  EXPECT_GT(rays, 10000u);
+  EXPECT_EQ(without_rays.counters().core.beams_no_return, 0u);
+  EXPECT_GE(with_rays.counters().core.beams_no_return, rays);
+  expectOnScene(without_rays, "without rays");
 }
 
 TEST(AssemblerPipeline, NonFiniteScanFieldsRejectEachScan) {

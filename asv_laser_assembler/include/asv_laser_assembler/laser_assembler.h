@@ -36,6 +36,16 @@ class LaserAssembler {
                              const Eigen::Quaterniond& fixed_from_base);
   /// Replaces T_base_mount (e.g. once it is known from TF).
   void setBaseToMount(const Eigen::Isometry3d& base_to_mount);
+  /// Whether anybody consumes the rays without return (Sweep::no_return); default true. They are
+  /// produced only while this and config().no_return_rays are both on: they add half again to the
+  /// time of a sparse scan (640 rays beside 400 returns), so a user without a consumer (the nodelet
+  /// without a subscriber, a headless run without the map's dynamic update) turns them off. Takes
+  /// effect from the next scan; turning them off drops the rays of the sweep in progress (nobody
+  /// will read them), turning them on mid-sweep gives that sweep the rays of the scans from then on
+  /// only. The points are the same either way (bitwise).
+  void setNoReturnRaysWanted(bool wanted);
+  /// True while the rays without return are produced (see setNoReturnRaysWanted()).
+  bool producesNoReturnRays() const { return config_.no_return_rays && no_return_rays_wanted_; }
 
   /// Assembles one scan; returns false when the whole scan was rejected (see counters()).
   bool addScan(const ScanView& scan);
@@ -43,6 +53,11 @@ class LaserAssembler {
   void flush();
   /// Completed sweeps since the last call, oldest first.
   std::vector<Sweep> takeSweeps();
+  /// Optional: hands back a sweep from takeSweeps() whose points and rays are no longer needed
+  /// (e.g. copied into a message). Later sweeps then fill its vectors instead of growing fresh
+  /// ones, i.e. without reallocation copies and without faulting in new pages (a few MB per
+  /// sweep). Outputs are the same either way; at most one spare set is kept.
+  void recycle(Sweep&& sweep);
   /// Drops buffered samples older than laser-clock `time` [s] (memory bound for live use).
   void discardBefore(double time);
   /// Forgets every encoder sample (the encoder clock jumped back: its old samples would make
@@ -66,9 +81,12 @@ class LaserAssembler {
   /// Nod-direction tracking; may close the sweep in progress at the last extremum.
   void trackNod(double nod_angle, double time);
   void closeSweep(std::size_t split_index, double split_time, NodDirection next_direction);
+  /// Gives `sweep` the (emptied) spare vectors of recycle() when they are larger than its own.
+  void takeSpareVectors(Sweep* sweep);
   void emit(Sweep&& sweep);
 
   AssemblerConfig config_;
+  bool no_return_rays_wanted_ = true;
   EncoderBuffer encoder_;
   PoseBuffer poses_;
   AssemblerCounters counters_;
@@ -92,6 +110,7 @@ class LaserAssembler {
   double extremum_time_ = 0.0;      ///< [s]
   std::size_t extremum_index_ = 0;  ///< index in current_.points of the first point at/after it
   std::vector<Sweep> completed_;
+  std::vector<SweepPoint> spare_points_, spare_rays_;  ///< capacity handed back by recycle()
 };
 
 }  // namespace asv_laser_assembler

@@ -46,7 +46,8 @@ struct Sweep {
   double end_time = 0.0;                            ///< [s] time of the last point
   NodDirection direction = NodDirection::kUnknown;  ///< of the first stroke in the sweep
   std::vector<SweepPoint> points;                   ///< in beam-time order
-  /// Beams with no return within range (REP-117: range +Inf), when scan.no_return_rays is on:
+  /// Beams with no return within range (REP-117: range +Inf), while the assembler produces them
+  /// (scan.no_return_rays on and LaserAssembler::setNoReturnRaysWanted; empty otherwise):
   /// x, y, z = where the beam leaves the range (origin + range_max * direction), intensity 0.
   /// Free-space evidence for map maintenance (the beam went through whatever the map holds
   /// along it); never points of the cloud. In beam-time order.
@@ -69,7 +70,7 @@ struct AssemblerCounters {
   std::uint64_t scans_rejected_intensity_size = 0;  ///< intensities neither empty nor one per beam
   std::uint64_t beams_total = 0;                    ///< beams of processed scans
   std::uint64_t beams_out_of_range = 0;  ///< non-finite or outside [range_min, range_max]
-  std::uint64_t beams_no_return = 0;     ///< of those, +Inf (no return) kept as free-space rays
+  std::uint64_t beams_no_return = 0;     ///< of those, +Inf kept as free-space rays (if produced)
   std::uint64_t beams_no_encoder = 0;    ///< outside the encoder buffer or inside an encoder gap
   std::uint64_t beams_encoder_stalled = 0;
   std::uint64_t beams_encoder_too_fast = 0;  ///< between two samples implying > encoder.max_rate

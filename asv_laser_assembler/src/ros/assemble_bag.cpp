@@ -40,6 +40,8 @@ int main(int argc, char** argv) {
     const int outputs = args.has("--pcd-dir") + args.has("--ply-dir") + args.has("--out-bag");
     if (outputs != 1)
       throw std::invalid_argument("give exactly one of --pcd-dir, --ply-dir, --out-bag");
+    // Only the bag carries the rays without return; PCD and PLY files hold the points alone.
+    options.no_return_rays_wanted = args.has("--out-bag");
 
     std::size_t index = 0;
     rosbag::Bag out_bag;

@@ -78,6 +78,7 @@ AssemblerPipeline::AssemblerPipeline(const AssemblerConfig& config, const NodeOp
 void AssemblerPipeline::restart() {
   earlier_core_counters_ = earlier_core_counters_ + core_->counters();
   core_ = std::make_unique<LaserAssembler>(config_);
+  core_->setNoReturnRaysWanted(no_return_rays_wanted_);
   // The mount is static calibration: keep it (its /tf_static may never come again).
   if (mount_known_ && options_.mount_from_tf) core_->setBaseToMount(base_to_mount_);
   pending_.clear();
@@ -85,6 +86,11 @@ void AssemblerPipeline::restart() {
   tf_->clear();
   have_scan_ = have_encoder_ = have_tf_ = have_tf_sample_ = false;
   scan_jump_seen_ = encoder_jump_seen_ = tf_jump_seen_ = false;
+}
+
+void AssemblerPipeline::setNoReturnRaysWanted(bool wanted) {
+  no_return_rays_wanted_ = wanted;
+  core_->setNoReturnRaysWanted(wanted);
 }
 
 void AssemblerPipeline::checkClock(double now) {

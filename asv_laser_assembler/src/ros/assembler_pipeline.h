@@ -21,6 +21,7 @@
 #include <deque>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <asv_msgs/EncoderAngle.h>
@@ -75,6 +76,11 @@ class AssemblerPipeline {
   std::vector<Sweep> process(double now);
   /// Forgets all data (not the counters, not a mount already known): e.g. no more subscribers.
   void restart();
+  /// Whether the rays without return (Sweep::no_return) are assembled from the next scan on (see
+  /// LaserAssembler::setNoReturnRaysWanted); default true, kept across restarts.
+  void setNoReturnRaysWanted(bool wanted);
+  /// Hands a sweep from process() back once published (see LaserAssembler::recycle).
+  void recycle(Sweep&& sweep) { core_->recycle(std::move(sweep)); }
 
   Counters counters() const;
   BufferSizes sizes() const;
@@ -95,6 +101,7 @@ class AssemblerPipeline {
   Counters counters_;                        ///< pipeline's own (core field unused)
 
   bool mount_known_ = false;
+  bool no_return_rays_wanted_ = true;
   Eigen::Isometry3d base_to_mount_ = Eigen::Isometry3d::Identity();
 
   std::deque<sensor_msgs::LaserScanConstPtr> pending_;

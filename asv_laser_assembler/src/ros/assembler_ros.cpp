@@ -28,7 +28,8 @@ AssemblerRos::AssemblerRos(ros::NodeHandle nh, ros::NodeHandle private_nh, std::
     connectionChanged();
   };
   sweep_pub_ = nh_.advertise<sensor_msgs::PointCloud2>("/laser/sweep", 2, changed, changed);
-  // Free-space rays of each sweep, same stamp; assembled only while /laser/sweep has subscribers.
+  // Free-space rays of each sweep, same stamp; assembled only while this topic has subscribers
+  // too (decided per scan, see processAndPublish).
   no_return_pub_ = nh_.advertise<sensor_msgs::PointCloud2>("/laser/sweep_no_return", 2);
   diagnostics_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
   diagnostics_timer_ =
@@ -85,12 +86,19 @@ void AssemblerRos::tfCallback(const tf2_msgs::TFMessageConstPtr& message, bool i
 }
 
 void AssemblerRos::processAndPublish(double now) {
-  for (const Sweep& sweep : pipeline_->process(now)) {
+  // Lazy as image_pipeline's nodelets, decided before every assembly (each scan or encoder
+  // message): the rays without return add half again to the time of a sparse scan, and only map
+  // maintenance with dynamic.use_no_return_rays reads them.
+  // A subscriber arriving mid-sweep gets that sweep's rays from then on (less free-space
+  // evidence, never wrong evidence).
+  const bool rays_wanted = no_return_pub_.getNumSubscribers() > 0;
+  pipeline_->setNoReturnRaysWanted(rays_wanted);
+  for (Sweep& sweep : pipeline_->process(now)) {
     // The rays first: a map maintenance nodelet in the same manager then has them when the sweep
     // (which it pairs them with by stamp) arrives.
-    if (no_return_pub_.getNumSubscribers() > 0)
-      no_return_pub_.publish(noReturnToPointCloud2(sweep, options_.fixed_frame));
+    if (rays_wanted) no_return_pub_.publish(noReturnToPointCloud2(sweep, options_.fixed_frame));
     sweep_pub_.publish(toPointCloud2(sweep, options_.fixed_frame));
+    pipeline_->recycle(std::move(sweep));  // copied into the messages: the next sweep refills it
   }
   reportDrops();
 }

@@ -1,7 +1,8 @@
 // ROS wrapper of the assembler: /laser/scan + /laser/encoder + /tf + /tf_static -> /laser/sweep,
 // counters on /diagnostics. Holds no algorithm and no bad-input policy: both live in
 // AssemblerPipeline (messages in, sweeps out), which this class feeds with ros::Time::now().
-// Subscriptions exist only while someone listens to /laser/sweep.
+// Subscriptions exist only while someone listens to /laser/sweep; the rays without return are
+// assembled only while someone listens to /laser/sweep_no_return as well.
 #pragma once
 
 #include <memory>

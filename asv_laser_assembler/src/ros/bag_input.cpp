@@ -166,6 +166,7 @@ AssemblerCounters assembleBag(const BagAssemblyOptions& options,
     throw BagInputError(asv_common::bagReadError("cannot read bag", options.bag_path, e.what()));
   }
   LaserAssembler core(options.config);
+  core.setNoReturnRaysWanted(options.no_return_rays_wanted);
   const NodeOptions& frames = options.node_options;
   const PoseSource& source = options.pose_source;
 

@@ -40,6 +40,9 @@ struct BagAssemblyOptions {
   PoseSource pose_source;
   AssemblerConfig config;
   NodeOptions node_options;  ///< frames, mount_from_tf, tf_sample_period
+  /// Whether the sweeps need their rays without return (LaserAssembler::setNoReturnRaysWanted):
+  /// off, the +Inf beams cost what any out-of-range beam does.
+  bool no_return_rays_wanted = true;
   /// The paper's pole experiment tracks the boat with a theodolite "to eliminate distortion
   /// caused by linear motion": when set, every pose keeps the source's attitude R but takes its
   /// position from this geometry_msgs/PointStamped track of the prism in the fixed frame, as

@@ -86,6 +86,7 @@ int main(int argc, char** argv) {
     BagAssemblyOptions base;
     base.bag_path = args.require("--bag");
     loadConfig(args.require("--config"), &base);
+    base.no_return_rays_wanted = false;  // the pole is measured on the points alone
     base.scan_topic = args.get("--scan-topic", base.scan_topic);
     base.encoder_topic = args.get("--encoder-topic", base.encoder_topic);
     base.prism_topic = args.get("--prism-topic", "");
