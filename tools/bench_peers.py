@@ -344,7 +344,8 @@ def main():
             peer_ms.setdefault(key, []).append(ms)
             peer_acc.setdefault(key, []).append(accuracy(result))
         log("round %d/%d: single core (taskset -c 0), stack then peer" % (r, args.rounds))
-        singles = [(bench_asm, asm_names), (bench_pipe, ["BM_PipelineScan1081"])]
+        singles = [(bench_asm, asm_names),
+                   (bench_pipe, ["BM_PipelineScan1081", "BM_PipelineScan1081WithRays"])]
         if have_est:
             singles.append((bench_est, ["BM_Mb3dPredictionStep"]))
         if have_lg:
@@ -420,7 +421,9 @@ def main():
              counter("BM_AssembleScan1081", "points_per_scan")),
             ("BM_AssembleScan1081WithoutRays", "core, cloud only (no_return_rays off)",
              counter("BM_AssembleScan1081WithoutRays", "points_per_scan")),
-            ("BM_PipelineScan1081", "nodelet pipeline (TF/encoder screening, tf2 sampling)",
+            ("BM_PipelineScan1081", "nodelet pipeline, no consumer of the rays (not made)",
+             median(pipeline_points)),
+            ("BM_PipelineScan1081WithRays", "nodelet pipeline, rays consumed",
              median(pipeline_points))):
         figure = "%s: %s" % (asm, what)
         acc = "%.0f points/scan" % points
