@@ -704,6 +704,63 @@ int colOfRow(const std::vector<int>& row_cols, int row, float azimuth) {
 
 }  // namespace
 
+// The chunk of readings [begin, end): mean origin, bounds, and the readings grouped by the cells
+// of the (row, column) direction layout about the mean origin. max_range_m stays 0 when no reading
+// has a direction (the chunk is then dropped).
+template <typename RowOf, typename ColOf>
+Chunk makeChunk(const Sweep& sweep, std::size_t begin, std::size_t end,
+                const std::vector<int>& row_cols, const RowOf& rowOf, const ColOf& colOf) {
+  const int n_rows = static_cast<int>(row_cols.size());
+  Chunk c;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (std::size_t j = begin; j < end; ++j) sum += sweep.origins[j].cast<double>();
+  c.origin = (sum / static_cast<double>(end - begin)).cast<float>();
+  std::vector<std::pair<int, int>> row_col(end - begin, std::make_pair(-1, -1));
+  for (std::size_t j = begin; j < end; ++j) {
+    c.origin_spread_m = std::max(c.origin_spread_m, (sweep.origins[j] - c.origin).norm());
+    const Eigen::Vector3f v = sweep.points[j] - c.origin;
+    const float r = v.norm();
+    // A reading at its origin has no direction; a non-finite one (an unsanitised sweep) is
+    // left out of the chunk's grids rather than poisoning their bounds.
+    if (!(r > 0.f) || !std::isfinite(r)) continue;
+    c.max_range_m = std::max(c.max_range_m, r);
+    const float s = std::max(-1.f, std::min(1.f, v.z() / r));
+    c.sin_el_min = std::min(c.sin_el_min, s);
+    c.sin_el_max = std::max(c.sin_el_max, s);
+    const int row = rowOf(std::asin(s));
+    row_col[j - begin] = std::make_pair(row, colOf(row, std::atan2(v.y(), v.x())));
+  }
+  if (c.max_range_m <= 0.f) return c;
+  c.row_lo = n_rows;
+  for (const auto& rc : row_col) {
+    if (rc.first < 0) continue;
+    c.row_lo = std::min(c.row_lo, rc.first);
+    c.row_hi = std::max(c.row_hi, rc.first);
+  }
+  c.row_offset.resize(static_cast<std::size_t>(c.row_hi - c.row_lo + 2));
+  c.row_offset[0] = 0;
+  for (int row = c.row_lo; row <= c.row_hi; ++row) {
+    c.row_offset[row - c.row_lo + 1] = c.row_offset[row - c.row_lo] + row_cols[row];
+  }
+  const std::int32_t n_cells = c.row_offset.back();
+  c.cell_start.assign(static_cast<std::size_t>(n_cells) + 1, 0);
+  for (const auto& rc : row_col) {
+    if (rc.first >= 0) ++c.cell_start[c.row_offset[rc.first - c.row_lo] + rc.second + 1];
+  }
+  for (std::int32_t k = 0; k < n_cells; ++k) c.cell_start[k + 1] += c.cell_start[k];
+  std::vector<std::int32_t> fill(c.cell_start.begin(), c.cell_start.end() - 1);
+  c.items.resize(static_cast<std::size_t>(c.cell_start.back()));
+  c.item_dirs.resize(c.items.size());
+  for (std::size_t j = begin; j < end; ++j) {
+    const auto& rc = row_col[j - begin];
+    if (rc.first < 0) continue;
+    const std::int32_t slot = fill[c.row_offset[rc.first - c.row_lo] + rc.second]++;
+    c.items[slot] = static_cast<std::int32_t>(j);
+    c.item_dirs[slot] = (sweep.points[j] - c.origin).normalized();
+  }
+  return c;
+}
+
 DynamicUpdateStats DynamicProbabilityUpdater::updateImpl(const Sweep& sweep, PointMap* map,
                                                          bool indexed) {
   DynamicUpdateStats stats;
@@ -727,67 +784,32 @@ DynamicUpdateStats DynamicProbabilityUpdater::updateImpl(const Sweep& sweep, Poi
     return std::min(n_rows - 1, std::max(0, static_cast<int>((elevation + kPi / 2) * inv_bin)));
   };
   const auto colOf = [&](int row, float azimuth) { return colOfRow(row_cols, row, azimuth); };
-  // Chunks of consecutive reading points whose origins stay within origin_chunk_m of the first.
-  std::vector<Chunk> chunks;
+  // Chunks of consecutive reading points whose origins stay within origin_chunk_m of the first:
+  // their bounds in order, then each chunk's grid of directions, in parallel.
+  std::vector<std::pair<std::size_t, std::size_t>> bounds;
   const float chunk_m = static_cast<float>(p_.origin_chunk_m);
   for (std::size_t i = 0; i < n_read;) {
-    Chunk c;
     const std::size_t begin = i;
     const Eigen::Vector3f first = sweep.origins[i];
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     // At least the first reading is taken, so that a non-finite origin (no distance is <= a
     // NaN) cannot stall the loop.
     do {
-      sum += sweep.origins[i].cast<double>();
       ++i;
     } while (i < n_read && (sweep.origins[i] - first).norm() <= chunk_m);
-    const std::size_t end = i;
-    c.origin = (sum / static_cast<double>(end - begin)).cast<float>();
-    std::vector<std::pair<int, int>> row_col(end - begin, std::make_pair(-1, -1));
-    for (std::size_t j = begin; j < end; ++j) {
-      c.origin_spread_m = std::max(c.origin_spread_m, (sweep.origins[j] - c.origin).norm());
-      const Eigen::Vector3f v = sweep.points[j] - c.origin;
-      const float r = v.norm();
-      // A reading at its origin has no direction; a non-finite one (an unsanitised sweep) is
-      // left out of the chunk's grids rather than poisoning their bounds.
-      if (!(r > 0.f) || !std::isfinite(r)) continue;
-      c.max_range_m = std::max(c.max_range_m, r);
-      const float s = std::max(-1.f, std::min(1.f, v.z() / r));
-      c.sin_el_min = std::min(c.sin_el_min, s);
-      c.sin_el_max = std::max(c.sin_el_max, s);
-      const int row = rowOf(std::asin(s));
-      row_col[j - begin] = std::make_pair(row, colOf(row, std::atan2(v.y(), v.x())));
-    }
-    if (c.max_range_m <= 0.f) continue;
-    c.row_lo = n_rows;
-    for (const auto& rc : row_col) {
-      if (rc.first < 0) continue;
-      c.row_lo = std::min(c.row_lo, rc.first);
-      c.row_hi = std::max(c.row_hi, rc.first);
-    }
-    c.row_offset.resize(static_cast<std::size_t>(c.row_hi - c.row_lo + 2));
-    c.row_offset[0] = 0;
-    for (int row = c.row_lo; row <= c.row_hi; ++row) {
-      c.row_offset[row - c.row_lo + 1] = c.row_offset[row - c.row_lo] + row_cols[row];
-    }
-    const std::int32_t n_cells = c.row_offset.back();
-    c.cell_start.assign(static_cast<std::size_t>(n_cells) + 1, 0);
-    for (const auto& rc : row_col) {
-      if (rc.first >= 0) ++c.cell_start[c.row_offset[rc.first - c.row_lo] + rc.second + 1];
-    }
-    for (std::int32_t k = 0; k < n_cells; ++k) c.cell_start[k + 1] += c.cell_start[k];
-    std::vector<std::int32_t> fill(c.cell_start.begin(), c.cell_start.end() - 1);
-    c.items.resize(static_cast<std::size_t>(c.cell_start.back()));
-    c.item_dirs.resize(c.items.size());
-    for (std::size_t j = begin; j < end; ++j) {
-      const auto& rc = row_col[j - begin];
-      if (rc.first < 0) continue;
-      const std::int32_t slot = fill[c.row_offset[rc.first - c.row_lo] + rc.second]++;
-      c.items[slot] = static_cast<std::int32_t>(j);
-      c.item_dirs[slot] = (sweep.points[j] - c.origin).normalized();
-    }
-    chunks.push_back(std::move(c));
+    bounds.emplace_back(begin, i);
   }
+  const int workers = workerThreads(p_.threads);
+  std::vector<Chunk> all_chunks(bounds.size());
+  parallelFor(static_cast<std::int64_t>(bounds.size()), 1, workers,
+              [&](std::int64_t first, std::int64_t last, int) {
+                for (std::int64_t k = first; k < last; ++k)
+                  all_chunks[k] =
+                      makeChunk(sweep, bounds[k].first, bounds[k].second, row_cols, rowOf, colOf);
+              });
+  std::vector<Chunk> chunks;  // those with a reading away from their origin
+  chunks.reserve(all_chunks.size());
+  for (Chunk& c : all_chunks)
+    if (c.max_range_m > 0.f) chunks.push_back(std::move(c));
   stats.chunks = chunks.size();
 
   // The per-point scratch is kept between sweeps with every entry reset ("no ray"): only the
@@ -843,7 +865,6 @@ DynamicUpdateStats DynamicProbabilityUpdater::updateImpl(const Sweep& sweep, Poi
   // the last tree build) searched in parallel: every point sees the chunks in the same order for
   // any thread count, so the result is the same.
   DirectionGrid grid;
-  const int workers = workerThreads(p_.threads);
   std::vector<KdTree::Subtree> pieces;
   if (use_tree) pieces = tree.subtrees(kParallelPiecePoints);
   const std::int32_t n_tree = static_cast<std::int32_t>(use_tree ? tree.size() : 0);

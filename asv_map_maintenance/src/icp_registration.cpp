@@ -38,36 +38,97 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
   return m;
 }
 
-// Normal equations of the point-to-plane error about `center` (rotation first, then translation),
-// summed over the kept pairs; returns the sum of squared residuals [m^2].
-double accumulate(const std::vector<Eigen::Vector3f>& moved, const PointMap& map,
-                  const std::vector<Pair>& pairs, std::size_t count, const Eigen::Vector3d& center,
+// Sums over the kept pairs are taken in fixed blocks, each on one thread, and the blocks' sums
+// are added in order: the same bits for any thread count.
+constexpr std::size_t kPairSumBlock = 1024;
+
+// The point-to-plane normal equations of pairs [begin, end) about `center`.
+struct NormalEquations {
+  double upper[6][6] = {};  // [r][c], r <= c: sum of J J^T (rotation first, then translation)
+  double gradient[6] = {};  // sum of J e
+  double sse = 0.0;         // [m^2] sum of squared residuals
+  double spread = 0.0;      // [m^2] sum of squared lever arms about `center`
+
+  void add(const NormalEquations& o) {
+    for (int c = 0; c < 6; ++c) {
+      for (int r = 0; r <= c; ++r) upper[r][c] += o.upper[r][c];
+      gradient[c] += o.gradient[c];
+    }
+    sse += o.sse;
+    spread += o.spread;
+  }
+};
+
+// `target_m` and `target_normal` hold each reading point's map neighbour (gathered by the
+// parallel search), so the loop reads no map memory.
+void accumulateBlock(const std::vector<Eigen::Vector3f>& moved,
+                     const std::vector<Eigen::Vector3f>& target_m,
+                     const std::vector<Eigen::Vector3f>& target_normal,
+                     const std::vector<Pair>& pairs, std::size_t begin, std::size_t end,
+                     const Eigen::Vector3d& center, NormalEquations* out) {
+  for (std::size_t k = begin; k < end; ++k) {
+    const std::int32_t i = pairs[k].reading;
+    const Eigen::Vector3d p = moved[i].cast<double>();
+    const Eigen::Vector3d q = target_m[i].cast<double>();
+    const Eigen::Vector3d n = target_normal[i].cast<double>();
+    const double e = (p - q).dot(n);
+    const Eigen::Vector3d arm = p - center;
+    const Eigen::Vector3d w = arm.cross(n);
+    const double J[6] = {w.x(), w.y(), w.z(), n.x(), n.y(), n.z()};
+    for (int c = 0; c < 6; ++c) {
+      for (int r = 0; r <= c; ++r) out->upper[r][c] += J[c] * J[r];
+      out->gradient[c] += J[c] * e;
+    }
+    out->sse += e * e;
+    out->spread += arm.squaredNorm();
+  }
+}
+
+// Normal equations of the point-to-plane error about `center` over the first `count` pairs;
+// returns the sum of squared residuals [m^2].
+double accumulate(const std::vector<Eigen::Vector3f>& moved,
+                  const std::vector<Eigen::Vector3f>& target_m,
+                  const std::vector<Eigen::Vector3f>& target_normal, const std::vector<Pair>& pairs,
+                  std::size_t count, const Eigen::Vector3d& center, int workers,
                   Eigen::Matrix<double, 6, 6>* H, Eigen::Matrix<double, 6, 1>* g,
                   double* spread_sq) {
-  H->setZero();
-  g->setZero();
-  double sse = 0.0;
-  double spread = 0.0;
-  const auto& pos = map.positions();
-  const auto& nrm = map.normals();
-  for (std::size_t k = 0; k < count; ++k) {
-    const Pair& pr = pairs[k];
-    const Eigen::Vector3d p = moved[pr.reading].cast<double>();
-    const Eigen::Vector3d q = pos[pr.map].cast<double>();
-    const Eigen::Vector3d n = nrm[pr.map].cast<double>();
-    const double e = (p - q).dot(n);
-    Eigen::Matrix<double, 6, 1> J;
-    const Eigen::Vector3d arm = p - center;
-    J.head<3>() = arm.cross(n);
-    J.tail<3>() = n;
-    H->selfadjointView<Eigen::Upper>().rankUpdate(J);
-    *g += J * e;
-    sse += e * e;
-    spread += arm.squaredNorm();
+  const std::size_t blocks = (count + kPairSumBlock - 1) / kPairSumBlock;
+  std::vector<NormalEquations> partial(blocks);
+  parallelFor(static_cast<std::int64_t>(blocks), 1, workers,
+              [&](std::int64_t first, std::int64_t last, int) {
+                for (std::int64_t b = first; b < last; ++b) {
+                  const std::size_t begin = static_cast<std::size_t>(b) * kPairSumBlock;
+                  accumulateBlock(moved, target_m, target_normal, pairs, begin,
+                                  std::min(count, begin + kPairSumBlock), center, &partial[b]);
+                }
+              });
+  NormalEquations total;
+  for (const NormalEquations& block : partial) total.add(block);
+  for (int c = 0; c < 6; ++c) {
+    for (int r = 0; r <= c; ++r) (*H)(r, c) = (*H)(c, r) = total.upper[r][c];
+    (*g)(c) = total.gradient[c];
   }
-  *H = H->selfadjointView<Eigen::Upper>();
-  if (spread_sq) *spread_sq = count > 0 ? spread / static_cast<double>(count) : 0.0;
-  return sse;
+  if (spread_sq) *spread_sq = count > 0 ? total.spread / static_cast<double>(count) : 0.0;
+  return total.sse;
+}
+
+// Mean of the moved reading points of the first `count` pairs (blocks as accumulate()).
+Eigen::Vector3d pairCentroid(const std::vector<Eigen::Vector3f>& moved,
+                             const std::vector<Pair>& pairs, std::size_t count, int workers) {
+  const std::size_t blocks = (count + kPairSumBlock - 1) / kPairSumBlock;
+  std::vector<Eigen::Vector3d> partial(blocks, Eigen::Vector3d::Zero());
+  parallelFor(static_cast<std::int64_t>(blocks), 1, workers,
+              [&](std::int64_t first, std::int64_t last, int) {
+                for (std::int64_t b = first; b < last; ++b) {
+                  const std::size_t begin = static_cast<std::size_t>(b) * kPairSumBlock;
+                  const std::size_t end = std::min(count, begin + kPairSumBlock);
+                  for (std::size_t k = begin; k < end; ++k)
+                    partial[b] += moved[pairs[k].reading].cast<double>();
+                }
+              });
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& block : partial) sum += block;
+  return sum / static_cast<double>(std::max<std::size_t>(1, count));
 }
 
 // Swaps the (translation, rotation) blocks of a 6-vector ordering.
@@ -207,8 +268,11 @@ RegistrationResult IcpRegistration::registerPoints(const std::vector<Eigen::Vect
   std::vector<Eigen::Vector3f> moved(reading.size());
   std::vector<Pair> pairs;
   pairs.reserve(reading.size());
-  std::vector<int> hints(reading.size(), -1);     // leaf index of the previous nearest neighbour
-  std::vector<float> nearest_d2(reading.size());  // [m^2] to it
+  std::vector<KdTree::NearestHint> hints(reading.size());  // the previous nearest neighbours
+  std::vector<float> nearest_d2(reading.size());           // [m^2] to it
+  std::vector<int> map_index(reading.size(), -1);          // its map index, -1 when none in range
+  std::vector<Eigen::Vector3f> target_m(reading.size());   // [m] its position
+  std::vector<Eigen::Vector3f> target_normal(reading.size());  // its normal
   const int workers = workerThreads(icp_.threads);
   Eigen::Isometry3d T = initial_guess;
   Eigen::Matrix<double, 6, 6> H;
@@ -231,21 +295,34 @@ RegistrationResult IcpRegistration::registerPoints(const std::vector<Eigen::Vect
     const std::int64_t n_searched =
         static_cast<std::int64_t>((reading.size() + stride - 1) / stride);
     parallelFor(n_searched, 512, workers, [&](std::int64_t begin, std::int64_t end, int) {
+      KdTree::NearestHint previous;  // the answer of the chunk's previous query
       for (std::int64_t s = begin; s < end; ++s) {
         const std::size_t i = static_cast<std::size_t>(s) * stride;
         moved[i] = R * reading[i] + t;
-        hints[i] = tree.nearestLeaf(moved[i], search_d2, hints[i], &nearest_d2[i]);
+        // A point without an answer of its own yet (the first iteration, or skipped by the
+        // coarse stage) starts from its predecessor's: reading points come in scan order, so it
+        // is close. The hint only bounds the search; the answer does not depend on it.
+        if (hints[i].cell < 0) hints[i] = previous;
+        const int leaf = tree.nearestLeaf(moved[i], search_d2, &hints[i], &nearest_d2[i]);
+        previous = hints[i];
+        // The neighbour's map entries are fetched here, in parallel (they are scattered over
+        // the map): the gathering below and accumulate() then read only per-reading arrays.
+        const int j = leaf < 0 ? -1 : tree.originalIndex(leaf);
+        map_index[i] = j;
+        if (j >= 0) {
+          target_m[i] = tree.leafPoint(leaf);
+          target_normal[i] = normals[j];
+        }
       }
     });
     pairs.clear();
     std::size_t overlap = 0;
     for (std::size_t i = 0; i < reading.size(); i += stride) {
-      const int leaf = hints[i];
-      if (leaf < 0) continue;
-      const int j = tree.originalIndex(leaf);
+      const int j = map_index[i];
+      if (j < 0) continue;
       const float d2 = nearest_d2[i];
       if (d2 <= overlap_d2) ++overlap;
-      if (d2 > max_d2 || !normals[j].allFinite()) continue;
+      if (d2 > max_d2 || !target_normal[i].allFinite()) continue;
       pairs.push_back(Pair{d2, static_cast<std::int32_t>(i), j});
     }
     if (overlapping) *overlapping = overlap;
@@ -258,9 +335,7 @@ RegistrationResult IcpRegistration::registerPoints(const std::vector<Eigen::Vect
     return std::min(keep, pairs.size());
   };
   const auto keptCentroid = [&](std::size_t kept) {
-    Eigen::Vector3d c = Eigen::Vector3d::Zero();
-    for (std::size_t k = 0; k < kept; ++k) c += moved[pairs[k].reading].cast<double>();
-    return Eigen::Vector3d(c / std::max<std::size_t>(1, kept));
+    return pairCentroid(moved, pairs, kept, workers);
   };
 
   // Normalised system and its eigen-decomposition (rotations scaled by the RMS lever arm about
@@ -305,7 +380,8 @@ RegistrationResult IcpRegistration::registerPoints(const std::vector<Eigen::Vect
     }
     const Eigen::Vector3d center = keptCentroid(kept);
     double spread_sq = 0.0;
-    const double sse = accumulate(moved, map, pairs, kept, center, &H, &g, &spread_sq);
+    const double sse = accumulate(moved, target_m, target_normal, pairs, kept, center, workers, &H,
+                                  &g, &spread_sq);
     normalise(kept, spread_sq);
     // Gauss-Newton step restricted to the eigenvectors the geometry constrains: y = D x,
     // H_n y = -D^-1 g / N. What the prior knows is weighed in once ICP has converged
@@ -373,7 +449,9 @@ RegistrationResult IcpRegistration::registerPoints(const std::vector<Eigen::Vect
   result.overlap_ratio = static_cast<double>(overlapping) / static_cast<double>(reading.size());
   const Eigen::Vector3d center = keptCentroid(kept);
   double spread_sq = 0.0;
-  const double sse = kept > 0 ? accumulate(moved, map, pairs, kept, center, &H, &g, &spread_sq) : 0;
+  const double sse = kept > 0 ? accumulate(moved, target_m, target_normal, pairs, kept, center,
+                                           workers, &H, &g, &spread_sq)
+                              : 0;
   result.residual_rms_m = kept > 0 ? std::sqrt(sse / static_cast<double>(kept)) : 0.0;
   normalise(kept, spread_sq);
   // Ascending over the estimated directions (translation-only: the three translation ones first).

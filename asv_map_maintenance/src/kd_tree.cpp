@@ -1,6 +1,7 @@
 #include "asv_map_maintenance/kd_tree.h"
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
 
 #include "parallel.h"
@@ -9,6 +10,7 @@ namespace asv_map_maintenance {
 
 void KdTree::clear() {
   nodes_.clear();
+  cells_.clear();
   leaf_points_.clear();
   original_index_.clear();
 }
@@ -37,6 +39,22 @@ void KdTree::build(const std::vector<Eigen::Vector3f>& points, int leaf_size, in
     for (std::int64_t i = begin; i < end; ++i) leaf_points_[i] = points[order[i]];
   });
   original_index_ = std::move(order);
+  const float inf = std::numeric_limits<float>::infinity();
+  cellsRecursive(0, Eigen::Vector3f::Constant(-inf), Eigen::Vector3f::Constant(inf));
+}
+
+void KdTree::cellsRecursive(std::int32_t id, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
+  Node& node = nodes_[id];
+  if (node.right < 0) {
+    node.dim = static_cast<std::int32_t>(cells_.size());
+    cells_.push_back(Cell{lo, hi, id});
+    return;
+  }
+  Eigen::Vector3f left_hi = hi, right_lo = lo;
+  left_hi[node.dim] = node.split;
+  right_lo[node.dim] = node.split;
+  cellsRecursive(id + 1, lo, left_hi);
+  cellsRecursive(node.right, right_lo, hi);
 }
 
 namespace {
@@ -147,57 +165,86 @@ void KdTree::subtreesRecursive(std::int32_t id, const Eigen::Vector3f& lo,
 
 int KdTree::nearest(const Eigen::Vector3f& query, float max_distance_sq, float* distance_sq) const {
   float best_d2 = max_distance_sq;
-  std::int32_t best = -1;
+  std::int32_t best = -1, cell = -1;
   Eigen::Vector3f offsets = Eigen::Vector3f::Zero();
-  if (!nodes_.empty()) nearestRecursive(0, query, &offsets, 0.f, &best_d2, &best);
+  if (!nodes_.empty()) nearestRecursive(0, query, &offsets, 0.f, &best_d2, &best, &cell);
   if (distance_sq) *distance_sq = best_d2;
   return best < 0 ? -1 : original_index_[best];
 }
 
-int KdTree::nearestLeaf(const Eigen::Vector3f& query, float max_distance_sq, int hint_leaf,
+bool KdTree::scanLeaf(const Node& leaf, const Eigen::Vector3f& q, float* best_d2,
+                      std::int32_t* best) const {
+  bool improved = false;
+  for (std::int32_t i = leaf.begin; i < leaf.end; ++i) {
+    const float d2 = (leaf_points_[i] - q).squaredNorm();
+    if (d2 < *best_d2 || (d2 == *best_d2 && i < *best)) {
+      *best_d2 = d2;
+      *best = i;
+      improved = true;
+    }
+  }
+  return improved;
+}
+
+int KdTree::nearestLeaf(const Eigen::Vector3f& query, float max_distance_sq, NearestHint* hint,
                         float* distance_sq) const {
   float best_d2 = max_distance_sq;
-  std::int32_t best = -1;
-  if (hint_leaf >= 0 && hint_leaf < static_cast<int>(leaf_points_.size())) {
-    const float d2 = (leaf_points_[hint_leaf] - query).squaredNorm();
-    if (d2 < best_d2) {
-      best_d2 = d2;
-      best = hint_leaf;
+  std::int32_t best = -1, best_cell = -1;
+  const bool hinted = hint->cell >= 0 && hint->cell < static_cast<std::int32_t>(cells_.size());
+  if (hinted) {
+    const Cell& cell = cells_[hint->cell];
+    best_cell = hint->cell;
+    if ((query.array() >= cell.lo.array()).all() && (query.array() <= cell.hi.array()).all()) {
+      scanLeaf(nodes_[cell.node], query, &best_d2, &best);
+      // Every point outside the cell lies on or beyond a face, so its distance (rounded as in
+      // the scan: rounding is monotonic) is at least the face's: with each face farther than
+      // the best, none can be nearer or tie with it.
+      const Eigen::Vector3f to_lo = query - cell.lo, to_hi = cell.hi - query;
+      const float face = std::min(to_lo.minCoeff(), to_hi.minCoeff());
+      if (face * face > best_d2) {
+        hint->point = best;
+        if (distance_sq) *distance_sq = best_d2;
+        return best;
+      }
+    } else if (hint->point >= 0 && hint->point < static_cast<std::int32_t>(leaf_points_.size())) {
+      // The previous answer bounds the search (it cannot change the answer: ties are broken by
+      // leaf order, not by who was found first).
+      const float d2 = (leaf_points_[hint->point] - query).squaredNorm();
+      if (d2 < best_d2) {
+        best_d2 = d2;
+        best = hint->point;
+      }
     }
   }
   Eigen::Vector3f offsets = Eigen::Vector3f::Zero();
-  if (!nodes_.empty()) nearestRecursive(0, query, &offsets, 0.f, &best_d2, &best);
+  if (!nodes_.empty()) nearestRecursive(0, query, &offsets, 0.f, &best_d2, &best, &best_cell);
+  hint->point = best;
+  hint->cell = best < 0 ? -1 : best_cell;
   if (distance_sq) *distance_sq = best_d2;
   return best;
 }
 
 // The far child of a node lies beyond its split plane: its distance along the split axis is at
 // least |diff|, which replaces that axis' share of the box distance (as nanoflann does). Visiting
-// order is unchanged (near child first) and a child is skipped only when no point in it can be
-// strictly nearer, so the answers are those of a plain split-plane search.
+// order is near child first; a child is skipped only when no point in it can be nearer or tie
+// (ties go to the first point in leaf order, so the answer does not depend on the order).
 void KdTree::nearestRecursive(std::int32_t node_id, const Eigen::Vector3f& q,
                               Eigen::Vector3f* offsets, float box_d2, float* best_d2,
-                              std::int32_t* best) const {
+                              std::int32_t* best, std::int32_t* best_cell) const {
   const Node& node = nodes_[node_id];
   if (node.right < 0) {
-    for (std::int32_t i = node.begin; i < node.end; ++i) {
-      const float d2 = (leaf_points_[i] - q).squaredNorm();
-      if (d2 < *best_d2) {
-        *best_d2 = d2;
-        *best = i;
-      }
-    }
+    if (scanLeaf(node, q, best_d2, best)) *best_cell = node.dim;
     return;
   }
   const float diff = q[node.dim] - node.split;
   const std::int32_t near_child = diff < 0.f ? node_id + 1 : node.right;
   const std::int32_t far_child = diff < 0.f ? node.right : node_id + 1;
-  nearestRecursive(near_child, q, offsets, box_d2, best_d2, best);
+  nearestRecursive(near_child, q, offsets, box_d2, best_d2, best, best_cell);
   const float old_offset = (*offsets)[node.dim];
   const float far_d2 = box_d2 - old_offset * old_offset + diff * diff;
-  if (far_d2 < *best_d2) {
+  if (far_d2 <= *best_d2) {
     (*offsets)[node.dim] = diff;
-    nearestRecursive(far_child, q, offsets, far_d2, best_d2, best);
+    nearestRecursive(far_child, q, offsets, far_d2, best_d2, best, best_cell);
     (*offsets)[node.dim] = old_offset;
   }
 }
@@ -291,7 +338,8 @@ void KdTree::radiusRecursive(std::int32_t node_id, const Eigen::Vector3f& q, flo
 }
 
 std::size_t KdTree::memoryBytes() const {
-  return nodes_.capacity() * sizeof(Node) + leaf_points_.capacity() * sizeof(Eigen::Vector3f) +
+  return nodes_.capacity() * sizeof(Node) + cells_.capacity() * sizeof(Cell) +
+         leaf_points_.capacity() * sizeof(Eigen::Vector3f) +
          original_index_.capacity() * sizeof(std::int32_t);
 }
 

@@ -28,10 +28,18 @@ class KdTree {
   /// Index of the nearest point within sqrt(max_distance_sq) [m], or -1 when there is none;
   /// `distance_sq` [m^2] receives its squared distance.
   int nearest(const Eigen::Vector3f& query, float max_distance_sq, float* distance_sq) const;
-  /// As nearest(), but in leaf order and seeded with a previous answer `hint_leaf` (or -1): ICP
-  /// queries move little between iterations, so the hint's distance prunes most of the tree.
-  /// The answer is still the exact nearest neighbour. Convert with originalIndex().
-  int nearestLeaf(const Eigen::Vector3f& query, float max_distance_sq, int hint_leaf,
+  /// A query's previous answer, kept by a caller whose query moves little between calls (ICP's
+  /// iterations): the point (leaf order) and the leaf cell that holds it.
+  struct NearestHint {
+    std::int32_t point = -1;
+    std::int32_t cell = -1;
+  };
+  /// As nearest(), but in leaf order and seeded with `hint` (updated to the answer): when the
+  /// query lies in the hint's leaf cell farther from each of its faces than the best point of
+  /// that leaf, no other leaf can hold a nearer point and the tree is not searched. The answer
+  /// is still the exact nearest neighbour (among equally near points the first in leaf order,
+  /// whatever the hint). Convert with originalIndex().
+  int nearestLeaf(const Eigen::Vector3f& query, float max_distance_sq, NearestHint* hint,
                   float* distance_sq) const;
   int originalIndex(int leaf) const { return original_index_[leaf]; }
   /// The k nearest points sorted by distance (fewer when the tree holds fewer, or when they are
@@ -77,7 +85,14 @@ class KdTree {
     std::int32_t begin;  // first point of the subtree in leaf order
     std::int32_t end;    // one past the last point
     std::int32_t right;  // index of the right child; -1 for a leaf (left child is this + 1)
-    std::int32_t dim;    // split axis 0..2
+    std::int32_t dim;    // split axis 0..2 (internal nodes); index into cells_ (leaves)
+  };
+  // The region of space a leaf stands for (bounded by its ancestors' split planes; unbounded
+  // beyond the outermost ones): every point of the tree outside it lies on or beyond a face.
+  struct Cell {
+    Eigen::Vector3f lo;
+    Eigen::Vector3f hi;
+    std::int32_t node;
   };
 
   struct KnnResult;  // the k best (distance, leaf) so far, sorted
@@ -99,7 +114,14 @@ class KdTree {
                          std::int32_t max_points, std::vector<Subtree>* out) const;
   // `offsets` [m] per axis from the query to the node's box, `box_d2` [m^2] their squared sum.
   void nearestRecursive(std::int32_t node, const Eigen::Vector3f& q, Eigen::Vector3f* offsets,
-                        float box_d2, float* best_d2, std::int32_t* best) const;
+                        float box_d2, float* best_d2, std::int32_t* best,
+                        std::int32_t* best_cell) const;
+  // Numbers the leaves' cells (node.dim) and records them in cells_.
+  void cellsRecursive(std::int32_t node, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi);
+  // The leaf scan of the searches: the first point of [begin, end) strictly nearer than
+  // *best_d2 in (distance, leaf order), or none.
+  bool scanLeaf(const Node& leaf, const Eigen::Vector3f& q, float* best_d2,
+                std::int32_t* best) const;
   void knnRecursive(std::int32_t node, const Eigen::Vector3f& q, Eigen::Vector3f* offsets,
                     float box_d2, KnnResult* result) const;
   void radiusRecursive(std::int32_t node, const Eigen::Vector3f& q, float r2,
@@ -122,6 +144,7 @@ class KdTree {
   Eigen::Vector3f bounds_lo_ = Eigen::Vector3f::Zero();  // [m] box of all points
   Eigen::Vector3f bounds_hi_ = Eigen::Vector3f::Zero();
   std::vector<Node> nodes_;
+  std::vector<Cell> cells_;                   // one per leaf
   std::vector<Eigen::Vector3f> leaf_points_;  // points in leaf order
   std::vector<std::int32_t> original_index_;  // leaf order -> caller's index
 };
