@@ -6,7 +6,7 @@ find_package(yaml-cpp REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES asv_config asv_files
+  LIBRARIES asv_config asv_files asv_number_format
   CFG_EXTRAS asv_compile_options.cmake asv_nodelet_plugins.cmake asv_workspace_programs.cmake
 )
 catkin_add_env_hooks(50.ament_prefix_path SHELLS sh DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/env-hooks)
@@ -22,7 +22,21 @@ target_link_libraries(asv_config ${YAML_CPP_LIBRARIES})
 add_library(asv_files src/atomic_file.cpp)
 target_include_directories(asv_files PUBLIC include)
 
-install(TARGETS asv_config asv_files
+# Text of doubles byte-identical to printf's %.*g without printf (the large CSV and TUM writers).
+add_library(asv_number_format src/number_format.cpp)
+target_include_directories(asv_number_format PUBLIC include)
+
+# Timing lives in a benchmark executable (built, not registered as a test).
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(bench_${PROJECT_NAME} bench/bench_number_format.cpp)
+  target_link_libraries(bench_${PROJECT_NAME} asv_number_format benchmark::benchmark)
+  install(TARGETS bench_${PROJECT_NAME} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+else()
+  message(WARNING "${PROJECT_NAME}: Google Benchmark not found (libbenchmark-dev); bench_${PROJECT_NAME} skipped")
+endif()
+
+install(TARGETS asv_config asv_files asv_number_format
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
@@ -36,4 +50,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_atomic_file test/test_atomic_file.cpp)
   target_link_libraries(test_atomic_file asv_files ${GTEST_MAIN_LIBRARIES})
   asv_sanitized_gtest(test_atomic_file)
+  catkin_add_gtest(test_number_format test/test_number_format.cpp)
+  target_link_libraries(test_number_format asv_number_format ${GTEST_MAIN_LIBRARIES})
+  asv_sanitized_gtest(test_number_format)
 endif()

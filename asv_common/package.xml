@@ -13,6 +13,7 @@
   <license>BSD</license>
 
   <buildtool_depend>catkin</buildtool_depend>
+  <build_depend>benchmark</build_depend>
   <depend>yaml-cpp</depend>
   <test_depend>rosunit</test_depend>
 </package>
