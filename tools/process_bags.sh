@@ -2,8 +2,9 @@
 # Processes a folder of bags with process_bag, one results folder per bag (named after it).
 #   process_bags.sh [--jobs N] [--config YAML] [--chain] BAG_FOLDER RESULTS_FOLDER
 # Independent sessions run in parallel with GNU parallel (Debian package `parallel`), N at a time
-# (default: all cores); each process_bag is single-threaded and deterministic, so the results are
-# those of one-by-one runs. --chain: the bags, in name order, are sessions of one map months
+# (default: all cores); each process_bag is deterministic (the same bytes for any number of map
+# threads, the map YAML's `threads`, and with its bag reader and writer threads), so the results
+# are those of one-by-one runs. --chain: the bags, in name order, are sessions of one map months
 # apart: each continues the previous one's map.pcd, so they run in order (a session's map needs
 # the one before). Exit status: non-zero when any bag failed; each folder's manifest.yaml says
 # whether it is complete, and the failed bags are listed. On a cluster, see docs/running.md

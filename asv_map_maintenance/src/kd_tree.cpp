@@ -11,7 +11,9 @@ namespace asv_map_maintenance {
 void KdTree::clear() {
   nodes_.clear();
   cells_.clear();
-  leaf_points_.clear();
+  leaf_x_.clear();
+  leaf_y_.clear();
+  leaf_z_.clear();
   original_index_.clear();
 }
 
@@ -34,9 +36,16 @@ void KdTree::build(const std::vector<Eigen::Vector3f>& points, int leaf_size, in
   } else {
     buildInParallel(&order, points, workers);
   }
-  leaf_points_.resize(order.size());
+  leaf_x_.resize(order.size());
+  leaf_y_.resize(order.size());
+  leaf_z_.resize(order.size());
   parallelFor(n, 1 << 16, workers, [&](std::int64_t begin, std::int64_t end, int) {
-    for (std::int64_t i = begin; i < end; ++i) leaf_points_[i] = points[order[i]];
+    for (std::int64_t i = begin; i < end; ++i) {
+      const Eigen::Vector3f& p = points[order[i]];
+      leaf_x_[i] = p.x();
+      leaf_y_[i] = p.y();
+      leaf_z_[i] = p.z();
+    }
   });
   original_index_ = std::move(order);
   const float inf = std::numeric_limits<float>::infinity();
@@ -172,15 +181,31 @@ int KdTree::nearest(const Eigen::Vector3f& query, float max_distance_sq, float* 
   return best < 0 ? -1 : original_index_[best];
 }
 
+void KdTree::squaredDistances(std::int32_t begin, std::int32_t n, const Eigen::Vector3f& q,
+                              float* d2) const {
+  const float* x = leaf_x_.data() + begin;
+  const float* y = leaf_y_.data() + begin;
+  const float* z = leaf_z_.data() + begin;
+  for (std::int32_t j = 0; j < n; ++j) {
+    const float dx = x[j] - q.x(), dy = y[j] - q.y(), dz = z[j] - q.z();
+    d2[j] = dx * dx + (dy * dy + dz * dz);
+  }
+}
+
 bool KdTree::scanLeaf(const Node& leaf, const Eigen::Vector3f& q, float* best_d2,
                       std::int32_t* best) const {
   bool improved = false;
-  for (std::int32_t i = leaf.begin; i < leaf.end; ++i) {
-    const float d2 = (leaf_points_[i] - q).squaredNorm();
-    if (d2 < *best_d2 || (d2 == *best_d2 && i < *best)) {
-      *best_d2 = d2;
-      *best = i;
-      improved = true;
+  float d2[kScanBlock];
+  for (std::int32_t first = leaf.begin; first < leaf.end; first += kScanBlock) {
+    const std::int32_t n = std::min(kScanBlock, leaf.end - first);
+    squaredDistances(first, n, q, d2);
+    for (std::int32_t j = 0; j < n; ++j) {
+      const std::int32_t i = first + j;
+      if (d2[j] < *best_d2 || (d2[j] == *best_d2 && i < *best)) {
+        *best_d2 = d2[j];
+        *best = i;
+        improved = true;
+      }
     }
   }
   return improved;
@@ -206,10 +231,10 @@ int KdTree::nearestLeaf(const Eigen::Vector3f& query, float max_distance_sq, Nea
         if (distance_sq) *distance_sq = best_d2;
         return best;
       }
-    } else if (hint->point >= 0 && hint->point < static_cast<std::int32_t>(leaf_points_.size())) {
+    } else if (hint->point >= 0 && hint->point < static_cast<std::int32_t>(leaf_x_.size())) {
       // The previous answer bounds the search (it cannot change the answer: ties are broken by
       // leaf order, not by who was found first).
-      const float d2 = (leaf_points_[hint->point] - query).squaredNorm();
+      const float d2 = (leafPoint(hint->point) - query).squaredNorm();
       if (d2 < best_d2) {
         best_d2 = d2;
         best = hint->point;
@@ -298,9 +323,12 @@ void KdTree::knnRecursive(std::int32_t node_id, const Eigen::Vector3f& q, Eigen:
                           float box_d2, KnnResult* result) const {
   const Node& node = nodes_[node_id];
   if (node.right < 0) {
-    for (std::int32_t i = node.begin; i < node.end; ++i) {
-      const float d2 = (leaf_points_[i] - q).squaredNorm();
-      if (d2 <= result->bound()) result->offer(d2, i);
+    float d2[kScanBlock];
+    for (std::int32_t first = node.begin; first < node.end; first += kScanBlock) {
+      const std::int32_t n = std::min(kScanBlock, node.end - first);
+      squaredDistances(first, n, q, d2);
+      for (std::int32_t j = 0; j < n; ++j)
+        if (d2[j] <= result->bound()) result->offer(d2[j], first + j);
     }
     return;
   }
@@ -328,7 +356,7 @@ void KdTree::radiusRecursive(std::int32_t node_id, const Eigen::Vector3f& q, flo
   const Node& node = nodes_[node_id];
   if (node.right < 0) {
     for (std::int32_t i = node.begin; i < node.end; ++i) {
-      if ((leaf_points_[i] - q).squaredNorm() <= r2) out->push_back(original_index_[i]);
+      if ((leafPoint(i) - q).squaredNorm() <= r2) out->push_back(original_index_[i]);
     }
     return;
   }
@@ -339,7 +367,7 @@ void KdTree::radiusRecursive(std::int32_t node_id, const Eigen::Vector3f& q, flo
 
 std::size_t KdTree::memoryBytes() const {
   return nodes_.capacity() * sizeof(Node) + cells_.capacity() * sizeof(Cell) +
-         leaf_points_.capacity() * sizeof(Eigen::Vector3f) +
+         (leaf_x_.capacity() + leaf_y_.capacity() + leaf_z_.capacity()) * sizeof(float) +
          original_index_.capacity() * sizeof(std::int32_t);
 }
 

@@ -72,7 +72,9 @@ class KdTree {
   void walk(const Visit& visit) const {
     if (!nodes_.empty()) walkRecursive(0, bounds_lo_, bounds_hi_, visit);
   }
-  const Eigen::Vector3f& leafPoint(int leaf) const { return leaf_points_[leaf]; }
+  Eigen::Vector3f leafPoint(int leaf) const {
+    return Eigen::Vector3f(leaf_x_[leaf], leaf_y_[leaf], leaf_z_[leaf]);
+  }
 
   std::size_t size() const { return original_index_.size(); }
   bool empty() const { return original_index_.empty(); }
@@ -118,6 +120,11 @@ class KdTree {
                         std::int32_t* best_cell) const;
   // Numbers the leaves' cells (node.dim) and records them in cells_.
   void cellsRecursive(std::int32_t node, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi);
+  // Squared distances [m^2] of the leaf-order points [begin, begin + n) to q, n <= kScanBlock,
+  // rounded as Eigen's squaredNorm of the difference (x^2 + (y^2 + z^2)).
+  static constexpr std::int32_t kScanBlock = 16;
+  void squaredDistances(std::int32_t begin, std::int32_t n, const Eigen::Vector3f& q,
+                        float* d2) const;
   // The leaf scan of the searches: the first point of [begin, end) strictly nearer than
   // *best_d2 in (distance, leaf order), or none.
   bool scanLeaf(const Node& leaf, const Eigen::Vector3f& q, float* best_d2,
@@ -144,8 +151,10 @@ class KdTree {
   Eigen::Vector3f bounds_lo_ = Eigen::Vector3f::Zero();  // [m] box of all points
   Eigen::Vector3f bounds_hi_ = Eigen::Vector3f::Zero();
   std::vector<Node> nodes_;
-  std::vector<Cell> cells_;                   // one per leaf
-  std::vector<Eigen::Vector3f> leaf_points_;  // points in leaf order
+  std::vector<Cell> cells_;  // one per leaf
+  // The points in leaf order, one array per coordinate [m]: a leaf's squared distances are then
+  // computed side by side (SIMD lanes).
+  std::vector<float> leaf_x_, leaf_y_, leaf_z_;
   std::vector<std::int32_t> original_index_;  // leaf order -> caller's index
 };
 
