@@ -6,6 +6,14 @@
 
 #include "parallel.h"
 
+// The leaf scans run in the searches' innermost loop: a call per leaf would cost more than the
+// scan of its dozen points.
+#if defined(__GNUC__)
+#define ASV_KD_INLINE inline __attribute__((always_inline))
+#else
+#define ASV_KD_INLINE inline
+#endif
+
 namespace asv_map_maintenance {
 
 void KdTree::clear() {
@@ -181,8 +189,8 @@ int KdTree::nearest(const Eigen::Vector3f& query, float max_distance_sq, float* 
   return best < 0 ? -1 : original_index_[best];
 }
 
-void KdTree::squaredDistances(std::int32_t begin, std::int32_t n, const Eigen::Vector3f& q,
-                              float* d2) const {
+ASV_KD_INLINE void KdTree::squaredDistances(std::int32_t begin, std::int32_t n,
+                                            const Eigen::Vector3f& q, float* d2) const {
   const float* x = leaf_x_.data() + begin;
   const float* y = leaf_y_.data() + begin;
   const float* z = leaf_z_.data() + begin;
@@ -192,8 +200,8 @@ void KdTree::squaredDistances(std::int32_t begin, std::int32_t n, const Eigen::V
   }
 }
 
-bool KdTree::scanLeaf(const Node& leaf, const Eigen::Vector3f& q, float* best_d2,
-                      std::int32_t* best) const {
+ASV_KD_INLINE bool KdTree::scanLeaf(const Node& leaf, const Eigen::Vector3f& q, float* best_d2,
+                                    std::int32_t* best) const {
   bool improved = false;
   float d2[kScanBlock];
   for (std::int32_t first = leaf.begin; first < leaf.end; first += kScanBlock) {

@@ -8,7 +8,6 @@
 #include <numeric>
 #include <random>
 #include <stdexcept>
-#include <unordered_map>
 
 namespace asv_map_maintenance {
 
@@ -30,17 +29,29 @@ std::vector<Eigen::Vector3f> voxelFilter(const std::vector<Eigen::Vector3f>& poi
     Eigen::Vector3d sum;
     int count;
   };
-  std::unordered_map<std::uint64_t, std::size_t> slot_of_voxel;
-  slot_of_voxel.reserve(points.size());
+  // Voxels in the order their first point comes, each point added in its own order; found by
+  // open addressing (a table of at least twice the points, linear probing): one registration
+  // filters its sweep with it, so a node-based map's allocations would dominate.
+  std::size_t table_size = 16;
+  while (table_size < 2 * points.size()) table_size *= 2;
+  const std::size_t mask = table_size - 1;
+  constexpr std::uint32_t kEmpty = 0xffffffffu;
+  std::vector<std::uint64_t> keys(table_size);
+  std::vector<std::uint32_t> slots(table_size, kEmpty);
   std::vector<Acc> acc;
   acc.reserve(points.size() / 2 + 1);
   for (const auto& p : points) {
-    const auto it = slot_of_voxel.emplace(voxelKey(p, inv), acc.size());
-    if (it.second) {
+    const std::uint64_t key = voxelKey(p, inv);
+    // Fibonacci hashing spreads the packed axis bits over the table.
+    std::size_t h = static_cast<std::size_t>((key * 0x9e3779b97f4a7c15ull) >> 32) & mask;
+    while (slots[h] != kEmpty && keys[h] != key) h = (h + 1) & mask;
+    if (slots[h] == kEmpty) {
+      keys[h] = key;
+      slots[h] = static_cast<std::uint32_t>(acc.size());
       acc.push_back(Acc{p.cast<double>(), 1});
     } else {
-      acc[it.first->second].sum += p.cast<double>();
-      ++acc[it.first->second].count;
+      acc[slots[h]].sum += p.cast<double>();
+      ++acc[slots[h]].count;
     }
   }
   std::vector<Eigen::Vector3f> out;
