@@ -10,9 +10,11 @@ catkin_package(CATKIN_DEPENDS ${ASV_HEADLESS_DEPS})
 
 include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 
-add_executable(process_bag src/bag_inputs.cpp src/bag_processor.cpp src/bag_session.cpp
-  src/process_bag.cpp)
-target_link_libraries(process_bag ${catkin_LIBRARIES})
+# The input read ahead and output.bag written on threads of their own (src/async_bag_io.cpp).
+find_package(Threads REQUIRED)
+add_executable(process_bag src/async_bag_io.cpp src/bag_inputs.cpp src/bag_processor.cpp
+  src/bag_session.cpp src/process_bag.cpp)
+target_link_libraries(process_bag ${catkin_LIBRARIES} Threads::Threads)
 add_dependencies(process_bag ${catkin_EXPORTED_TARGETS})
 
 # A simulated session's map scored against the scene truth (SA, DA, unknown, no-surface share).
@@ -35,6 +37,12 @@ if(CATKIN_ENABLE_TESTING)
     PROCESS_BAG_EXECUTABLE="$<TARGET_FILE:process_bag>"
     ASV_SHARED_DIR_DEFAULT="${CMAKE_CURRENT_SOURCE_DIR}/../../shared")
   add_dependencies(test_process_bag process_bag)
+
+  # process_bag's read-ahead and writer threads: order, bytes, errors, early stops.
+  catkin_add_gtest(test_async_bag_io test/test_async_bag_io.cpp src/async_bag_io.cpp)
+  target_include_directories(test_async_bag_io PRIVATE src)
+  target_link_libraries(test_async_bag_io ${catkin_LIBRARIES} Threads::Threads
+    ${GTEST_MAIN_LIBRARIES})
 
   # Issue 5: the paper's pole experiment on the simulated drift, estimators through process_bag.
   catkin_add_gtest(test_pole_experiment test/test_pole_experiment.cpp)

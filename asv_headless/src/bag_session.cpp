@@ -12,6 +12,8 @@
 #include <tf2_msgs/TFMessage.h>
 #include <unistd.h>
 
+#include <boost/make_shared.hpp>
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -23,6 +25,7 @@
 #include <iostream>
 #include <limits>
 #include <stdexcept>
+#include <type_traits>
 
 #include "asv_estimation/frames.h"
 #include "asv_evaluation/file_io.h"
@@ -41,6 +44,27 @@ namespace la = asv_laser_assembler;
 namespace mm = asv_map_maintenance;
 
 namespace {
+
+// The bounds of the read-ahead and of the writer's queue [bytes]: ~100 scans, ~3000 odometry
+// messages, enough to let each thread run ahead; peak RSS on the demo session within ~1 MB of
+// the single-threaded pass (8 + 16 MB added ~10 MB).
+constexpr std::size_t kReadAheadBytes = 1u << 20;
+constexpr std::size_t kWriteQueueBytes = 2u << 20;
+
+/// `m` as a Message into `r` (tagged `kind`); `r` stays kOther when it is of another type.
+template <class Message>
+void instantiateAs(const rosbag::MessageInstance& m, int kind, ReadMessage* r) {
+  if (boost::shared_ptr<const Message> msg = m.instantiate<Message>()) {
+    r->kind = kind;
+    r->bytes = ros::serialization::serializationLength(*msg);  // m.size() may read the file
+    r->message = std::move(msg);
+  }
+}
+
+template <class Message>
+boost::shared_ptr<const Message> as(const ReadMessage& m) {
+  return boost::static_pointer_cast<const Message>(m.message);
+}
 
 std::string defaultConfig(const std::string& given, const std::string& package,
                           const std::string& file) {
@@ -363,25 +387,33 @@ void BagSession::openOutputs() {
   bag_path_ = o_.output_dir + "/output.bag";
   bag_tmp_ = bag_path_ + ".partial";
   if (!o_.write_bag) return;
-  output_.reset(new rosbag::Bag);
+  std::unique_ptr<rosbag::Bag> bag(new rosbag::Bag);
   try {
-    output_->open(bag_tmp_, rosbag::bagmode::Write);
+    bag->open(bag_tmp_, rosbag::bagmode::Write);
   } catch (const rosbag::BagException& e) {
-    output_.release();  // see abandonOutputBag
+    bag.release();  // see abandonOutputBag
     throw std::runtime_error(bag_tmp_ + ": cannot create the output bag: " + e.what());
+  }
+  // Serialised and written on a thread of its own (rosbag writes every record unbuffered).
+  output_.reset(new AsyncBagWriter(std::move(bag), kWriteQueueBytes));
+}
+
+// A write that failed on the writer thread surfaces at the next write (or at closeOutputBag),
+// with the reason read there: the run fails as if this write had.
+template <class Message>
+void BagSession::writeOutput(const std::string& topic, const ros::Time& stamp,
+                             const boost::shared_ptr<Message>& msg) {
+  try {
+    output_->write<typename std::remove_const<Message>::type>(topic, stamp, msg);
+  } catch (const AsyncBagWriter::WriteFailed& e) {
+    failOutputBag(e.what());
   }
 }
 
-template <class Message>
-void BagSession::writeOutput(const std::string& topic, const ros::Time& stamp, const Message& msg) {
-  try {
-    output_->write(topic, stamp, msg);
-  } catch (const rosbag::BagException& e) {
-    const std::string reason = std::string(e.what()) + ", " + std::strerror(errno);
-    abandonOutputBag();
-    throw std::runtime_error(bag_tmp_ + ": cannot write the output bag (" + reason +
-                             "; is the disk full?): removed");
-  }
+void BagSession::failOutputBag(const std::string& reason) {
+  abandonOutputBag();
+  throw std::runtime_error(bag_tmp_ + ": cannot write the output bag (" + reason +
+                           "; is the disk full?): removed");
 }
 
 // ---- The pass over the bag, in the bag's (record-time) order.
@@ -392,18 +424,26 @@ void BagSession::passOverBag() {
   bag_duration_ = std::max(1e-9, view.getEndTime().toSec() - bag_start_);
   last_report_ = std::chrono::steady_clock::now();
   if (o_.write_bag && !mounts_.configured.transforms.empty())
-    writeOutput("/tf_static", view.getBeginTime(), mounts_.configured);
-  for (const rosbag::MessageInstance& m : view) {
-    ++messages_;
-    dispatch(m);
-    const double bag_time = m.getTime().toSec();
-    if (o_.write_bag && bag_time - last_status_time_ >= 1.0) {
-      last_status_time_ = bag_time;
-      for (Filter& f : filters_)
-        if (!f.without_map)
-          writeOutput("/" + f.name + "/status", m.getTime(), *f.adapter->status(m.getTime()));
+    writeOutput("/tf_static", view.getBeginTime(),
+                boost::make_shared<const tf2_msgs::TFMessage>(mounts_.configured));
+  {
+    // Read and deserialised on a thread of its own, dispatched here in the bag's order; what the
+    // reader throws comes out of next(). Joined on every way out, this thread's throws included.
+    BagReadAhead input(
+        &view, [this](const rosbag::MessageInstance& m) { return decode(m); }, kReadAheadBytes);
+    ReadMessage m;
+    while (input.next(&m)) {
+      ++messages_;
+      dispatch(m);
+      const double bag_time = m.time.toSec();
+      if (o_.write_bag && bag_time - last_status_time_ >= 1.0) {
+        last_status_time_ = bag_time;
+        for (Filter& f : filters_)
+          if (!f.without_map)
+            writeOutput("/" + f.name + "/status", m.time, f.adapter->status(m.time));
+      }
+      if (o_.show_progress && messages_ % 2000 == 0) reportProgress(bag_time);
     }
-    if (o_.show_progress && messages_ % 2000 == 0) reportProgress(bag_time);
   }
   for (Filter& f : filters_) {
     f.adapter->flush();
@@ -417,45 +457,80 @@ void BagSession::passOverBag() {
   if (o_.show_progress) std::fprintf(stderr, "\n");
 }
 
-void BagSession::dispatch(const rosbag::MessageInstance& m) {
+// On the reader thread: the topics and types dispatch() handles, by what the set-up fixed (the
+// topics, the heading source, whether there is a laser), never by the pass's state.
+ReadMessage BagSession::decode(const rosbag::MessageInstance& m) const {
+  ReadMessage r;
+  r.time = m.getTime();
   const std::string& topic = m.getTopic();
   if (topic == in_.imu) {
-    if (auto msg = m.instantiate<sensor_msgs::Imu>()) onImu(*msg);
+    instantiateAs<sensor_msgs::Imu>(m, kImu, &r);
   } else if (topic == in_.gps) {
-    if (auto msg = m.instantiate<sensor_msgs::NavSatFix>()) onGps(*msg);
+    instantiateAs<sensor_msgs::NavSatFix>(m, kGps, &r);
   } else if (topic == in_.compass && !heading_source_.from_imu) {
-    if (auto msg = m.instantiate<asv_msgs::CompassHeading>())
+    instantiateAs<asv_msgs::CompassHeading>(m, kCompass, &r);
+  } else if (topic == in_.thrusters) {
+    instantiateAs<asv_msgs::ThrusterCommand>(m, kThrusters, &r);
+  } else if (topic == in_.laser_encoder && assembler_) {
+    instantiateAs<asv_msgs::EncoderAngle>(m, kEncoder, &r);
+  } else if (topic == in_.laser_scan && assembler_) {
+    instantiateAs<sensor_msgs::LaserScan>(m, kScan, &r);
+  } else if (topic == in_.truth_odometry) {
+    instantiateAs<nav_msgs::Odometry>(m, kTruthOdometry, &r);
+  } else if (topic == in_.truth_prism) {
+    instantiateAs<geometry_msgs::PointStamped>(m, kTruthPrism, &r);
+  } else if (topic == in_.tf_static && o_.write_bag) {
+    instantiateAs<tf2_msgs::TFMessage>(m, kTfStatic, &r);
+  }
+  return r;
+}
+
+void BagSession::dispatch(const ReadMessage& m) {
+  switch (m.kind) {
+    case kImu:
+      onImu(*as<sensor_msgs::Imu>(m));
+      break;
+    case kGps:
+      onGps(*as<sensor_msgs::NavSatFix>(m));
+      break;
+    case kCompass:
       for (Filter& f : filters_) {
-        f.adapter->onCompass(*msg);
+        f.adapter->onCompass(*as<asv_msgs::CompassHeading>(m));
         drain(f);
       }
-  } else if (topic == in_.thrusters) {
-    if (auto msg = m.instantiate<asv_msgs::ThrusterCommand>())
-      for (Filter& f : filters_) f.adapter->onThrust(*msg);
-  } else if (topic == in_.laser_encoder && assembler_) {
-    if (auto msg = m.instantiate<asv_msgs::EncoderAngle>())
+      break;
+    case kThrusters:
+      for (Filter& f : filters_) f.adapter->onThrust(*as<asv_msgs::ThrusterCommand>(m));
+      break;
+    case kEncoder: {
+      const auto msg = as<asv_msgs::EncoderAngle>(m);
       assembler_->addEncoderSample(msg->header.stamp.toSec(), msg->angle);
-  } else if (topic == in_.laser_scan && assembler_) {
-    if (auto msg = m.instantiate<sensor_msgs::LaserScan>()) {
-      pending_scans_.push_back(msg);
+      break;
+    }
+    case kScan:
+      pending_scans_.push_back(as<sensor_msgs::LaserScan>(m));
       releaseScans(false);
-    }
-  } else if (topic == in_.truth_odometry) {
-    if (auto msg = m.instantiate<nav_msgs::Odometry>()) {
+      break;
+    case kTruthOdometry: {
+      const auto msg = as<nav_msgs::Odometry>(m);
       truth_odometry_.append(ae::trajectorySampleFromOdometry(*msg));
-      if (o_.write_bag) writeOutput(topic, m.getTime(), *msg);
+      if (o_.write_bag) writeOutput(in_.truth_odometry, m.time, msg);
+      break;
     }
-  } else if (topic == in_.truth_prism) {
-    if (auto msg = m.instantiate<geometry_msgs::PointStamped>()) {
+    case kTruthPrism: {
+      const auto msg = as<geometry_msgs::PointStamped>(m);
       ae::TrajectorySample s;
       s.t = msg->header.stamp.toSec();
       s.position = Eigen::Vector3d(msg->point.x, msg->point.y, msg->point.z);
       prism_.append(s);
-      if (o_.write_bag) writeOutput(topic, m.getTime(), *msg);
+      if (o_.write_bag) writeOutput(in_.truth_prism, m.time, msg);
+      break;
     }
-  } else if (topic == in_.tf_static && o_.write_bag) {
-    if (auto msg = m.instantiate<tf2_msgs::TFMessage>())
-      writeOutput("/tf_static", m.getTime(), *msg);
+    case kTfStatic:
+      writeOutput("/tf_static", m.time, as<tf2_msgs::TFMessage>(m));
+      break;
+    default:
+      break;
   }
 }
 
@@ -497,7 +572,7 @@ void BagSession::drain(Filter& f) {
     f.trajectory.append(s);
     if (f.fed_by_map && s.t >= f.last_offset_t + 1.0) recordOffsets(&f, s.t);
     if (f.without_map) continue;
-    if (o_.write_bag) writeOutput("/" + f.name + "/odometry", odom->header.stamp, *odom);
+    if (o_.write_bag) writeOutput("/" + f.name + "/odometry", odom->header.stamp, odom);
     if (&f != pose_source_) continue;
     if (o_.write_bag) writePoseSourceTf(*odom, s.position);
     if (assembler_) assembler_->addPoseSample(s.t, s.position, s.attitude);
@@ -507,7 +582,7 @@ void BagSession::drain(Filter& f) {
 }
 
 void BagSession::writePoseSourceTf(const nav_msgs::Odometry& odom, const Eigen::Vector3d& p) {
-  tf2_msgs::TFMessage tf;
+  const boost::shared_ptr<tf2_msgs::TFMessage> tf = boost::make_shared<tf2_msgs::TFMessage>();
   geometry_msgs::TransformStamped t;
   t.header = odom.header;
   t.child_frame_id = odom.child_frame_id;
@@ -515,7 +590,7 @@ void BagSession::writePoseSourceTf(const nav_msgs::Odometry& odom, const Eigen::
   t.transform.translation.y = p.y();
   t.transform.translation.z = p.z();
   t.transform.rotation = odom.pose.pose.orientation;
-  tf.transforms.push_back(t);
+  tf->transforms.push_back(t);
   writeOutput("/tf", odom.header.stamp, tf);
 }
 
@@ -569,7 +644,7 @@ void BagSession::processSweep(la::Sweep& sweep) {
   ++sweeps_;
   sweep_points_ += sweep.points.size();
   const sensor_msgs::PointCloud2Ptr cloud = la::toPointCloud2(sweep, laser_frames_.fixed_frame);
-  if (o_.write_bag && o_.bag_sweeps) writeOutput("/laser/sweep", cloud->header.stamp, *cloud);
+  if (o_.write_bag && o_.bag_sweeps) writeOutput("/laser/sweep", cloud->header.stamp, cloud);
   if (!maintainer_) return;
   mm::Sweep map_sweep;
   std::string error;
@@ -615,12 +690,12 @@ void BagSession::fuseRegistration(const mm::SweepOutcome& out, const ros::Time& 
   registrations_csv_ << stamp.toSec() << ',' << p.x() << ',' << p.y() << ',' << p.z() << ','
                      << c(0, 0) << ',' << c(0, 1) << ',' << c(0, 2) << ',' << c(1, 1) << ','
                      << c(1, 2) << ',' << c(2, 2) << '\n';
-  const nav_msgs::Odometry icp =
-      mm::registrationOdometry(out, stamp, laser_frames_.fixed_frame, laser_frames_.base_frame);
+  const auto icp = boost::make_shared<const nav_msgs::Odometry>(
+      mm::registrationOdometry(out, stamp, laser_frames_.fixed_frame, laser_frames_.base_frame));
   // Fused at once: the filters are ahead of the sweep's stamp, and bridge the delay.
   for (Filter& f : filters_)
-    if (f.fed_by_map) f.adapter->onMapFix(icp);
-  if (o_.write_bag) writeOutput("/icp_odom", icp.header.stamp, icp);
+    if (f.fed_by_map) f.adapter->onMapFix(*icp);
+  if (o_.write_bag) writeOutput("/icp_odom", icp->header.stamp, icp);
 }
 
 void BagSession::reportProgress(double bag_time) {
@@ -863,7 +938,9 @@ std::string BagSession::mapFixesMarkdown() const {
 void BagSession::closeOutputBag() {
   if (!output_) return;
   try {
-    output_->close();  // writes the index: the disk may fill here too
+    output_->close();  // the queued messages, then the index: the disk may fill here too
+  } catch (const AsyncBagWriter::WriteFailed& e) {
+    failOutputBag(e.what());
   } catch (const rosbag::BagException& e) {
     const std::string reason = e.what();
     abandonOutputBag();
@@ -878,12 +955,13 @@ void BagSession::closeOutputBag() {
 }
 
 // A rosbag::Bag that failed to write throws again from its destructor (close() writes the index),
-// which would terminate the process: it is released unclosed on purpose (the process ends soon;
-// its descriptor goes with it) and the partial file is removed so that it cannot fill the disk
-// or be taken for a result.
+// which would terminate the process: the writer releases it unclosed on purpose (the process ends
+// soon; its descriptor goes with it) and the partial file is removed so that it cannot fill the
+// disk or be taken for a result.
 void BagSession::abandonOutputBag() {
   if (!output_) return;
-  output_.release();
+  output_->abandon();  // the writer thread joined, the bag released unclosed
+  output_.reset();
   // Truncated first: the blocks of a file still open are freed only then, and the manifest that
   // says why the run failed needs them on a full disk.
   if (::truncate(bag_tmp_.c_str(), 0) != 0) {

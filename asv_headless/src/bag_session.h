@@ -25,6 +25,7 @@
 #include "asv_laser_assembler/assembler_config.h"
 #include "asv_laser_assembler/laser_assembler.h"
 #include "asv_map_maintenance/map_maintainer.h"
+#include "async_bag_io.h"
 #include "bag_inputs.h"
 #include "bag_processor.h"
 
@@ -59,9 +60,23 @@ class BagSession {
   void openOutputs();
 
   // ---- The pass over the bag, then the results.
+  /// What decode() made of an input message: the kinds of ReadMessage.
+  enum Input : int {
+    kOther = 0,  // a topic not read, or a message of another type: counted only
+    kImu,
+    kGps,
+    kCompass,
+    kThrusters,
+    kEncoder,
+    kScan,
+    kTruthOdometry,
+    kTruthPrism,
+    kTfStatic
+  };
   ProcessSummary passAndWriteResults();
   void passOverBag();
-  void dispatch(const rosbag::MessageInstance& m);
+  ReadMessage decode(const rosbag::MessageInstance& m) const;  // on the reader thread
+  void dispatch(const ReadMessage& m);
   void onImu(const sensor_msgs::Imu& msg);
   void onGps(const sensor_msgs::NavSatFix& msg);
   void drain(Filter& f);
@@ -88,8 +103,11 @@ class BagSession {
   std::string mapFixesMarkdown() const;
   void closeOutputBag();
   void abandonOutputBag();
+  [[noreturn]] void failOutputBag(const std::string& reason);
+  /// `msg` is queued for the writer thread, shared: it must not change any more.
   template <class Message>
-  void writeOutput(const std::string& topic, const ros::Time& stamp, const Message& msg);
+  void writeOutput(const std::string& topic, const ros::Time& stamp,
+                   const boost::shared_ptr<Message>& msg);
   /// `relative` in the output folder, listed in the manifest.
   std::string outputFile(const std::string& relative) const;
   void writeManifest(bool complete, const std::string& error) const;
@@ -114,8 +132,8 @@ class BagSession {
   std::string anchor_note_ = "new map: anchored to the pose source's estimate when it started";
 
   std::string bag_path_, bag_tmp_;
-  std::unique_ptr<rosbag::Bag> output_;    // null: no output bag (or abandoned after a failure)
-  mutable std::set<std::string> written_;  // files of this run, relative to the output folder
+  std::unique_ptr<AsyncBagWriter> output_;  // null: no output bag (or abandoned after a failure)
+  mutable std::set<std::string> written_;   // files of this run, relative to the output folder
 
   asv_evaluation::Trajectory truth_odometry_{"ground_truth"}, prism_{"prism"}, gps_{"gps"};
   std::string gps_frame_;  // frame_id of the first fix: the antenna, mounted per /tf_static
