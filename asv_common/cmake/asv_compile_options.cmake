@@ -9,6 +9,13 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 add_compile_options(-Wall -Wextra -Werror)
+# The cores are shared libraries: without this GCC must assume that any of their exported
+# functions may be interposed at load time, so a call between two functions of one library (the
+# k-d tree's recursive searches, ICP into the tree) goes through the PLT and is never inlined.
+# Nothing of the stack is meant to be interposed; Clang behaves this way by default.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-fno-semantic-interposition)
+endif()
 # Sanitizer builds (make sanitize) pass ASV_SANITIZE=address,undefined.
 if(ASV_SANITIZE)
   add_compile_options(-fsanitize=${ASV_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)

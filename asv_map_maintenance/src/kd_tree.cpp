@@ -19,6 +19,7 @@ namespace asv_map_maintenance {
 void KdTree::clear() {
   nodes_.clear();
   cells_.clear();
+  parent_.clear();
   leaf_x_.clear();
   leaf_y_.clear();
   leaf_z_.clear();
@@ -61,15 +62,17 @@ void KdTree::build(const std::vector<Eigen::Vector3f>& points, int leaf_size, in
 }
 
 void KdTree::cellsRecursive(std::int32_t id, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
-  Node& node = nodes_[id];
-  if (node.right < 0) {
-    node.dim = static_cast<std::int32_t>(cells_.size());
-    cells_.push_back(Cell{lo, hi, id});
-    return;
+  if (cells_.size() != nodes_.size()) {
+    cells_.resize(nodes_.size());
+    parent_.assign(nodes_.size(), -1);
   }
+  cells_[id] = Cell{lo, hi};
+  const Node& node = nodes_[id];
+  if (node.right < 0) return;
   Eigen::Vector3f left_hi = hi, right_lo = lo;
   left_hi[node.dim] = node.split;
   right_lo[node.dim] = node.split;
+  parent_[id + 1] = parent_[node.right] = id;
   cellsRecursive(id + 1, lo, left_hi);
   cellsRecursive(node.right, right_lo, hi);
 }
@@ -223,34 +226,34 @@ int KdTree::nearestLeaf(const Eigen::Vector3f& query, float max_distance_sq, Nea
                         float* distance_sq) const {
   float best_d2 = max_distance_sq;
   std::int32_t best = -1, best_cell = -1;
-  const bool hinted = hint->cell >= 0 && hint->cell < static_cast<std::int32_t>(cells_.size());
-  if (hinted) {
-    const Cell& cell = cells_[hint->cell];
-    best_cell = hint->cell;
-    if ((query.array() >= cell.lo.array()).all() && (query.array() <= cell.hi.array()).all()) {
-      scanLeaf(nodes_[cell.node], query, &best_d2, &best);
-      // Every point outside the cell lies on or beyond a face, so its distance (rounded as in
-      // the scan: rounding is monotonic) is at least the face's: with each face farther than
+  const std::int32_t n_nodes = static_cast<std::int32_t>(nodes_.size());
+  std::int32_t node = hint->cell;
+  if (node >= 0 && node < n_nodes && nodes_[node].right < 0) {
+    if (scanLeaf(nodes_[node], query, &best_d2, &best)) best_cell = node;
+    for (;;) {
+      // Every point outside the node lies on or beyond a face, so its distance (rounded as in
+      // the scans: rounding is monotonic) is at least the face's: with each face farther than
       // the best, none can be nearer or tie with it.
+      const Cell& cell = cells_[node];
       const Eigen::Vector3f to_lo = query - cell.lo, to_hi = cell.hi - query;
       const float face = std::min(to_lo.minCoeff(), to_hi.minCoeff());
-      if (face * face > best_d2) {
-        hint->point = best;
-        if (distance_sq) *distance_sq = best_d2;
-        return best;
-      }
-    } else if (hint->point >= 0 && hint->point < static_cast<std::int32_t>(leaf_x_.size())) {
-      // The previous answer bounds the search (it cannot change the answer: ties are broken by
-      // leaf order, not by who was found first).
-      const float d2 = (leafPoint(hint->point) - query).squaredNorm();
-      if (d2 < best_d2) {
-        best_d2 = d2;
-        best = hint->point;
-      }
+      if ((face > 0.f && face * face > best_d2) || node == 0) break;
+      const std::int32_t parent = parent_[node];
+      const std::int32_t sibling = node == parent + 1 ? nodes_[parent].right : parent + 1;
+      const Cell& box = cells_[sibling];
+      Eigen::Vector3f offsets;
+      for (int d = 0; d < 3; ++d)
+        offsets[d] = query[d] < box.lo[d] ? query[d] - box.lo[d]
+                                          : (query[d] > box.hi[d] ? query[d] - box.hi[d] : 0.f);
+      const float box_d2 = offsets.squaredNorm();
+      if (box_d2 <= best_d2)
+        nearestRecursive(sibling, query, &offsets, box_d2, &best_d2, &best, &best_cell);
+      node = parent;
     }
+  } else if (!nodes_.empty()) {
+    Eigen::Vector3f offsets = Eigen::Vector3f::Zero();
+    nearestRecursive(0, query, &offsets, 0.f, &best_d2, &best, &best_cell);
   }
-  Eigen::Vector3f offsets = Eigen::Vector3f::Zero();
-  if (!nodes_.empty()) nearestRecursive(0, query, &offsets, 0.f, &best_d2, &best, &best_cell);
   hint->point = best;
   hint->cell = best < 0 ? -1 : best_cell;
   if (distance_sq) *distance_sq = best_d2;
@@ -266,7 +269,7 @@ void KdTree::nearestRecursive(std::int32_t node_id, const Eigen::Vector3f& q,
                               std::int32_t* best, std::int32_t* best_cell) const {
   const Node& node = nodes_[node_id];
   if (node.right < 0) {
-    if (scanLeaf(node, q, best_d2, best)) *best_cell = node.dim;
+    if (scanLeaf(node, q, best_d2, best)) *best_cell = node_id;
     return;
   }
   const float diff = q[node.dim] - node.split;
@@ -375,6 +378,7 @@ void KdTree::radiusRecursive(std::int32_t node_id, const Eigen::Vector3f& q, flo
 
 std::size_t KdTree::memoryBytes() const {
   return nodes_.capacity() * sizeof(Node) + cells_.capacity() * sizeof(Cell) +
+         parent_.capacity() * sizeof(std::int32_t) +
          (leaf_x_.capacity() + leaf_y_.capacity() + leaf_z_.capacity()) * sizeof(float) +
          original_index_.capacity() * sizeof(std::int32_t);
 }

@@ -29,16 +29,16 @@ class KdTree {
   /// `distance_sq` [m^2] receives its squared distance.
   int nearest(const Eigen::Vector3f& query, float max_distance_sq, float* distance_sq) const;
   /// A query's previous answer, kept by a caller whose query moves little between calls (ICP's
-  /// iterations): the point (leaf order) and the leaf cell that holds it.
+  /// iterations): the point (leaf order) and the leaf (node) that holds it.
   struct NearestHint {
     std::int32_t point = -1;
     std::int32_t cell = -1;
   };
-  /// As nearest(), but in leaf order and seeded with `hint` (updated to the answer): when the
-  /// query lies in the hint's leaf cell farther from each of its faces than the best point of
-  /// that leaf, no other leaf can hold a nearer point and the tree is not searched. The answer
-  /// is still the exact nearest neighbour (among equally near points the first in leaf order,
-  /// whatever the hint). Convert with originalIndex().
+  /// As nearest(), but in leaf order and started from `hint` (updated to the answer): the search
+  /// scans the hint's leaf, then climbs, searching each sibling subtree, until the query lies
+  /// farther inside the climbed node's region than its best point (no point outside can then be
+  /// nearer). The answer is still the exact nearest neighbour (among equally near points the
+  /// first in leaf order, whatever the hint). Convert with originalIndex().
   int nearestLeaf(const Eigen::Vector3f& query, float max_distance_sq, NearestHint* hint,
                   float* distance_sq) const;
   int originalIndex(int leaf) const { return original_index_[leaf]; }
@@ -87,14 +87,13 @@ class KdTree {
     std::int32_t begin;  // first point of the subtree in leaf order
     std::int32_t end;    // one past the last point
     std::int32_t right;  // index of the right child; -1 for a leaf (left child is this + 1)
-    std::int32_t dim;    // split axis 0..2 (internal nodes); index into cells_ (leaves)
+    std::int32_t dim;    // split axis 0..2 (internal nodes)
   };
-  // The region of space a leaf stands for (bounded by its ancestors' split planes; unbounded
+  // The region of space a node stands for (bounded by its ancestors' split planes; unbounded
   // beyond the outermost ones): every point of the tree outside it lies on or beyond a face.
   struct Cell {
     Eigen::Vector3f lo;
     Eigen::Vector3f hi;
-    std::int32_t node;
   };
 
   struct KnnResult;  // the k best (distance, leaf) so far, sorted
@@ -118,7 +117,7 @@ class KdTree {
   void nearestRecursive(std::int32_t node, const Eigen::Vector3f& q, Eigen::Vector3f* offsets,
                         float box_d2, float* best_d2, std::int32_t* best,
                         std::int32_t* best_cell) const;
-  // Numbers the leaves' cells (node.dim) and records them in cells_.
+  // Records every node's cell and parent.
   void cellsRecursive(std::int32_t node, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi);
   // Squared distances [m^2] of the leaf-order points [begin, begin + n) to q, n <= kScanBlock,
   // rounded as Eigen's squaredNorm of the difference (x^2 + (y^2 + z^2)).
@@ -151,7 +150,8 @@ class KdTree {
   Eigen::Vector3f bounds_lo_ = Eigen::Vector3f::Zero();  // [m] box of all points
   Eigen::Vector3f bounds_hi_ = Eigen::Vector3f::Zero();
   std::vector<Node> nodes_;
-  std::vector<Cell> cells_;  // one per leaf
+  std::vector<Cell> cells_;           // per node
+  std::vector<std::int32_t> parent_;  // per node (-1 for the root)
   // The points in leaf order, one array per coordinate [m]: a leaf's squared distances are then
   // computed side by side (SIMD lanes).
   std::vector<float> leaf_x_, leaf_y_, leaf_z_;
