@@ -16,6 +16,9 @@
 
 namespace asv_map_maintenance {
 
+// C++14: std::min binds it by reference, which needs a definition outside the class.
+constexpr std::int32_t KdTree::kScanBlock;
+
 void KdTree::clear() {
   nodes_.clear();
   cells_.clear();
