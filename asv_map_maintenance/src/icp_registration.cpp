@@ -18,10 +18,11 @@ namespace asv_map_maintenance {
 
 namespace {
 
+// A reading point and its map neighbour (the neighbour's position and normal are kept per
+// reading point, see registerPoints).
 struct Pair {
   float distance_sq;     // [m^2] Euclidean, used by the trimmed filter
   std::int32_t reading;  // index into the reading
-  std::int32_t map;      // index into the map
 };
 
 // Concatenates anything streamable (gcc 9's rvalue operator<< returns a plain ostream&).
@@ -42,6 +43,24 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
 // are added in order: the same bits for any thread count.
 constexpr std::size_t kPairSumBlock = 1024;
 
+// The sum over blocks b of add_block(begin_b, end_b, &partial_b), from `zero`: each block
+// on one thread, the blocks' partial sums added in order.
+template <typename Sum, typename AddBlock>
+Sum sumInBlocks(std::size_t count, int workers, const Sum& zero, const AddBlock& add_block) {
+  const std::size_t blocks = (count + kPairSumBlock - 1) / kPairSumBlock;
+  std::vector<Sum> partial(blocks, zero);
+  parallelFor(static_cast<std::int64_t>(blocks), 1, workers,
+              [&](std::int64_t first, std::int64_t last, int) {
+                for (std::int64_t b = first; b < last; ++b) {
+                  const std::size_t begin = static_cast<std::size_t>(b) * kPairSumBlock;
+                  add_block(begin, std::min(count, begin + kPairSumBlock), &partial[b]);
+                }
+              });
+  Sum total = zero;
+  for (const Sum& block : partial) total += block;
+  return total;
+}
+
 // The point-to-plane normal equations of pairs [begin, end) about `center`.
 struct NormalEquations {
   double upper[6][6] = {};  // [r][c], r <= c: sum of J J^T (rotation first, then translation)
@@ -49,13 +68,14 @@ struct NormalEquations {
   double sse = 0.0;         // [m^2] sum of squared residuals
   double spread = 0.0;      // [m^2] sum of squared lever arms about `center`
 
-  void add(const NormalEquations& o) {
+  NormalEquations& operator+=(const NormalEquations& o) {
     for (int c = 0; c < 6; ++c) {
       for (int r = 0; r <= c; ++r) upper[r][c] += o.upper[r][c];
       gradient[c] += o.gradient[c];
     }
     sse += o.sse;
     spread += o.spread;
+    return *this;
   }
 };
 
@@ -92,18 +112,11 @@ double accumulate(const std::vector<Eigen::Vector3f>& moved,
                   std::size_t count, const Eigen::Vector3d& center, int workers,
                   Eigen::Matrix<double, 6, 6>* H, Eigen::Matrix<double, 6, 1>* g,
                   double* spread_sq) {
-  const std::size_t blocks = (count + kPairSumBlock - 1) / kPairSumBlock;
-  std::vector<NormalEquations> partial(blocks);
-  parallelFor(static_cast<std::int64_t>(blocks), 1, workers,
-              [&](std::int64_t first, std::int64_t last, int) {
-                for (std::int64_t b = first; b < last; ++b) {
-                  const std::size_t begin = static_cast<std::size_t>(b) * kPairSumBlock;
-                  accumulateBlock(moved, target_m, target_normal, pairs, begin,
-                                  std::min(count, begin + kPairSumBlock), center, &partial[b]);
-                }
-              });
-  NormalEquations total;
-  for (const NormalEquations& block : partial) total.add(block);
+  const NormalEquations total = sumInBlocks(
+      count, workers, NormalEquations(),
+      [&](std::size_t begin, std::size_t end, NormalEquations* block) {
+        accumulateBlock(moved, target_m, target_normal, pairs, begin, end, center, block);
+      });
   for (int c = 0; c < 6; ++c) {
     for (int r = 0; r <= c; ++r) (*H)(r, c) = (*H)(c, r) = total.upper[r][c];
     (*g)(c) = total.gradient[c];
@@ -115,19 +128,12 @@ double accumulate(const std::vector<Eigen::Vector3f>& moved,
 // Mean of the moved reading points of the first `count` pairs (blocks as accumulate()).
 Eigen::Vector3d pairCentroid(const std::vector<Eigen::Vector3f>& moved,
                              const std::vector<Pair>& pairs, std::size_t count, int workers) {
-  const std::size_t blocks = (count + kPairSumBlock - 1) / kPairSumBlock;
-  std::vector<Eigen::Vector3d> partial(blocks, Eigen::Vector3d::Zero());
-  parallelFor(static_cast<std::int64_t>(blocks), 1, workers,
-              [&](std::int64_t first, std::int64_t last, int) {
-                for (std::int64_t b = first; b < last; ++b) {
-                  const std::size_t begin = static_cast<std::size_t>(b) * kPairSumBlock;
-                  const std::size_t end = std::min(count, begin + kPairSumBlock);
-                  for (std::size_t k = begin; k < end; ++k)
-                    partial[b] += moved[pairs[k].reading].cast<double>();
-                }
-              });
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  for (const Eigen::Vector3d& block : partial) sum += block;
+  const Eigen::Vector3d sum =
+      sumInBlocks(count, workers, Eigen::Vector3d::Zero().eval(),
+                  [&](std::size_t begin, std::size_t end, Eigen::Vector3d* block) {
+                    for (std::size_t k = begin; k < end; ++k)
+                      *block += moved[pairs[k].reading].cast<double>();
+                  });
   return sum / static_cast<double>(std::max<std::size_t>(1, count));
 }
 
@@ -268,10 +274,9 @@ RegistrationResult IcpRegistration::registerPoints(const std::vector<Eigen::Vect
   std::vector<Eigen::Vector3f> moved(reading.size());
   std::vector<Pair> pairs;
   pairs.reserve(reading.size());
-  std::vector<KdTree::NearestHint> hints(reading.size());  // the previous nearest neighbours
-  std::vector<float> nearest_d2(reading.size());           // [m^2] to it
-  std::vector<int> map_index(reading.size(), -1);          // its map index, -1 when none in range
-  std::vector<Eigen::Vector3f> target_m(reading.size());   // [m] its position
+  std::vector<KdTree::NearestHint> hints(reading.size());      // the previous nearest neighbours
+  std::vector<float> nearest_d2(reading.size());               // [m^2] to it
+  std::vector<Eigen::Vector3f> target_m(reading.size());       // [m] its position
   std::vector<Eigen::Vector3f> target_normal(reading.size());  // its normal
   const int workers = workerThreads(icp_.threads);
   Eigen::Isometry3d T = initial_guess;
@@ -307,23 +312,20 @@ RegistrationResult IcpRegistration::registerPoints(const std::vector<Eigen::Vect
         previous = hints[i];
         // The neighbour's map entries are fetched here, in parallel (they are scattered over
         // the map): the gathering below and accumulate() then read only per-reading arrays.
-        const int j = leaf < 0 ? -1 : tree.originalIndex(leaf);
-        map_index[i] = j;
-        if (j >= 0) {
+        if (leaf >= 0) {
           target_m[i] = tree.leafPoint(leaf);
-          target_normal[i] = normals[j];
+          target_normal[i] = normals[tree.originalIndex(leaf)];
         }
       }
     });
     pairs.clear();
     std::size_t overlap = 0;
     for (std::size_t i = 0; i < reading.size(); i += stride) {
-      const int j = map_index[i];
-      if (j < 0) continue;
+      if (hints[i].point < 0) continue;  // no map point within the search distance
       const float d2 = nearest_d2[i];
       if (d2 <= overlap_d2) ++overlap;
       if (d2 > max_d2 || !target_normal[i].allFinite()) continue;
-      pairs.push_back(Pair{d2, static_cast<std::int32_t>(i), j});
+      pairs.push_back(Pair{d2, static_cast<std::int32_t>(i)});
     }
     if (overlapping) *overlapping = overlap;
     const std::size_t keep = static_cast<std::size_t>(
